@@ -1,12 +1,13 @@
 # granudrag front door. Two commands set everything up on a fresh Debian 12:
 #   make paper   install missing packages, configure, build, run the paper pipeline
 #   make test    install missing packages, configure, build, run the whole test suite
-# Also: make build, make bench, make format, make clean.
+# Also: make build, make bench, make format, make clean, and
+#   make figure-references   regenerate figures/reference/ on purpose (docs/figures.md)
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build test bench format clean
+.PHONY: deps configure build test bench format clean figure-references
 .DEFAULT_GOAL := build
 
 deps:
@@ -22,6 +23,13 @@ build: configure
 
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS) --timeout 900
+
+# The figure regression references: the ci profile from a cold cache, its
+# figures and their data copied into figures/reference/mesa-<version>/.
+figure-references: build
+	rm -rf $(BUILD_DIR)/ci-profile
+	GRANUDRAG_UPDATE_REFERENCES=1 ctest --test-dir $(BUILD_DIR) --output-on-failure -R 'FigureRegression'
+	@git status --short figures/reference
 
 bench: build
 	./scripts/bench.sh $(BUILD_DIR)

@@ -67,6 +67,21 @@ static void fsync_path(const fs::path& p, bool directory) {
   ::close(fd);
 }
 
+// Temporary files of this key left by a writer that was killed between
+// writing and renaming (`<key>.h5.tmp.<pid>...`, `<key>.run.json.tmp...`).
+// Called by the one writer of the key, which holds its lock, so no live
+// writer can own them.
+static void remove_leftover_temporaries(const fs::path& dir, const std::string& key) {
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(key, 0) == 0 && name.find(".tmp.") != std::string::npos) {
+      std::error_code rm;
+      fs::remove(it->path(), rm);
+    }
+  }
+}
+
 void write_file_atomically(const fs::path& path, const std::string& contents) {
   fs::create_directories(path.parent_path());
   fs::path tmp = path;
@@ -162,6 +177,7 @@ fs::path ArtifactStore::save(const Manifest& manifest, const std::string& task_l
 
   fs::path final_path = path_for(manifest.stage, key);
   fs::create_directories(final_path.parent_path());
+  remove_leftover_temporaries(final_path.parent_path(), key);
   fs::path tmp = final_path;
   tmp += unique_suffix();
   try {

@@ -81,6 +81,13 @@ TEST(Store, AnInterruptedWriteLeavesNoArtifact) {
   std::ofstream(dir.path / "demo" / (m.key() + ".h5.tmp.999.1.0")) << "\x89HDF\r\n partial";
   EXPECT_EQ(store.check("demo", m.key()), pipeline::ArtifactState::Missing);
   EXPECT_FALSE(store.load("demo", m.key()));
+  // Writing the task again clears what the killed writer left, and only that.
+  auto other = manifest_for(0.7);
+  std::ofstream(dir.path / "demo" / (other.key() + ".h5.tmp.998.1.0")) << "partial";
+  store.save(m, "demo", payload(1.0), {});
+  EXPECT_FALSE(fs::exists(dir.path / "demo" / (m.key() + ".h5.tmp.999.1.0")));
+  EXPECT_TRUE(fs::exists(dir.path / "demo" / (other.key() + ".h5.tmp.998.1.0")));
+  EXPECT_TRUE(store.load("demo", m.key()));
 }
 
 TEST(Store, DamagedArtifactsAreDetectedRemovedAndNeverRead) {

@@ -1,0 +1,231 @@
+// Figure regression: every figure of the ci profile against its committed
+// reference under figures/reference/.
+//
+// References live in figures/reference/mesa-<version>/ (the Mesa version the
+// renderer reports, e.g. mesa-22.3.6), one figN.png and figN.csv per figure,
+// plus renderer.txt (GL_RENDERER of the machine that made them). Each figure
+// is checked in two steps:
+//   1. the data behind it (figN.csv): same header and shape; numeric cells
+//      within |a - b| <= kDataAbsTol + kDataRelTol |b| (the pipeline is
+//      deterministic, so on the build that made the reference they are
+//      equal; the tolerance only absorbs a libm that rounds differently);
+//      text cells equal;
+//   2. the pixels (figN.png): identical when the reference was made by the
+//      pinned renderer (same Mesa version and the same GL_RENDERER string,
+//      which names LLVM and the vector width llvmpipe uses), otherwise RMS over
+//      all channels <= kPixelRmsTol on the 0-255 scale.
+// The data is checked first so that a failure says whether the physics or
+// only the drawing changed. On a pixel failure the actual, expected and diff
+// images are written to <build>/figure-regression/ and named in the message.
+// A missing reference fails.
+//
+// To regenerate the references on purpose (after a deliberate change):
+//   make figure-references
+// which runs this test with GRANUDRAG_UPDATE_REFERENCES=1: the actual files
+// are copied into figures/reference/mesa-<version>/ instead of compared.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "render/gl_context.h"
+#include "render/image.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kDataRelTol = 1e-9;
+constexpr double kDataAbsTol = 1e-12;
+constexpr double kPixelRmsTol = 1.5;  // 0-255, when the renderer is not the pinned one
+
+const fs::path kOut = fs::path(GRANUDRAG_CI_PROFILE_DIR) / "out";
+const fs::path kReferenceRoot = fs::path(GRANUDRAG_SOURCE_DIR) / "figures" / "reference";
+const fs::path kFailureDir = fs::path(GRANUDRAG_BINARY_DIR) / "figure-regression";
+
+const char* const kFigures[] = {"fig1", "fig2", "fig3", "fig4", "fig5",
+                                "fig6", "fig7", "fig8", "fig9", "figA1"};
+
+bool updating() {
+  const char* v = std::getenv("GRANUDRAG_UPDATE_REFERENCES");
+  return v && std::string(v) == "1";
+}
+
+// "4.5 (Core Profile) Mesa 22.3.6" -> "mesa-22.3.6".
+std::string mesa_folder_name() {
+  const std::string version = granudrag::render::gl_info().version;
+  std::smatch m;
+  if (std::regex_search(version, m, std::regex(R"(Mesa ([0-9][0-9A-Za-z.\-]*))")))
+    return "mesa-" + m[1].str();
+  return "unknown-renderer";
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string trim(const std::string& s) {
+  std::size_t a = s.find_first_not_of(" \t\r\n");
+  std::size_t b = s.find_last_not_of(" \t\r\n");
+  return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
+}
+
+std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
+  std::vector<std::vector<std::string>> rows;
+  std::ifstream in(p);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    rows.push_back(std::move(cells));
+  }
+  return rows;
+}
+
+bool parse_number(const std::string& s, double& out) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  out = std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size();
+}
+
+// Empty when equal within tolerance; otherwise the first differences.
+std::string compare_csv(const fs::path& actual, const fs::path& expected) {
+  const auto a = read_csv(actual), e = read_csv(expected);
+  std::ostringstream why;
+  if (a.size() != e.size()) why << "rows: actual " << a.size() << ", expected " << e.size() << "\n";
+  int reported = 0;
+  double worst = 0.0;
+  std::size_t differing = 0;
+  for (std::size_t r = 0; r < std::min(a.size(), e.size()); ++r) {
+    if (a[r].size() != e[r].size()) {
+      if (reported++ < 5)
+        why << "row " << r + 1 << ": " << a[r].size() << " cells, expected " << e[r].size() << "\n";
+      ++differing;
+      continue;
+    }
+    for (std::size_t c = 0; c < a[r].size(); ++c) {
+      double x, y;
+      bool same;
+      if (parse_number(a[r][c], x) && parse_number(e[r][c], y)) {
+        if (std::isnan(x) || std::isnan(y)) {
+          same = std::isnan(x) == std::isnan(y);
+        } else {
+          const double d = std::abs(x - y);
+          same = d <= kDataAbsTol + kDataRelTol * std::abs(y);
+          if (!same) worst = std::max(worst, d / std::max(std::abs(y), 1e-300));
+        }
+      } else {
+        same = a[r][c] == e[r][c];
+      }
+      if (!same) {
+        ++differing;
+        if (reported++ < 5) {
+          const std::string column = c < e[0].size() ? e[0][c] : std::to_string(c + 1);
+          why << "row " << r + 1 << ", column '" << column << "': " << a[r][c] << " (expected "
+              << e[r][c] << ")\n";
+        }
+      }
+    }
+  }
+  if (differing > 0)
+    why << differing << " cell(s) differ beyond |a-b| <= " << kDataAbsTol << " + " << kDataRelTol
+        << "|b|; worst relative difference " << worst << "\n";
+  return why.str();
+}
+
+class FigureRegression : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(FigureRegression, DataThenPixelsMatchTheReference) {
+  const std::string name = GetParam();
+  const fs::path actual_png = kOut / (name + ".png"), actual_csv = kOut / (name + ".csv");
+  ASSERT_TRUE(fs::exists(actual_png) && fs::exists(actual_csv))
+      << "the ci profile did not write " << actual_png << " and " << actual_csv
+      << " (the paper.ci_profile test runs it)";
+
+  const std::string folder = mesa_folder_name();
+  const std::string renderer = granudrag::render::gl_info().renderer;
+  const fs::path pinned = kReferenceRoot / folder;
+
+  if (updating()) {
+    fs::create_directories(pinned);
+    fs::copy_file(actual_png, pinned / (name + ".png"), fs::copy_options::overwrite_existing);
+    fs::copy_file(actual_csv, pinned / (name + ".csv"), fs::copy_options::overwrite_existing);
+    std::ofstream(pinned / "renderer.txt") << renderer << "\n";
+    std::cout << "reference updated: " << (pinned / name).string() << ".{png,csv}\n";
+    return;
+  }
+
+  // The pinned reference, or else any other renderer's (compared with a tolerance).
+  fs::path ref = pinned;
+  if (!fs::exists(ref / (name + ".png")) && fs::exists(kReferenceRoot)) {
+    for (const auto& entry : fs::directory_iterator(kReferenceRoot))
+      if (entry.is_directory() && fs::exists(entry.path() / (name + ".png"))) {
+        ref = entry.path();
+        break;
+      }
+  }
+  const fs::path ref_png = ref / (name + ".png"), ref_csv = ref / (name + ".csv");
+  ASSERT_TRUE(fs::exists(ref_png) && fs::exists(ref_csv))
+      << "no reference for " << name << " under " << kReferenceRoot << " (expected "
+      << pinned.string() << "/" << name << ".{png,csv}); "
+      << "make one on purpose with `make figure-references`";
+
+  // 1. the data behind the figure
+  const std::string data_diff = compare_csv(actual_csv, ref_csv);
+  EXPECT_TRUE(data_diff.empty()) << name << ": the data behind the figure changed ("
+                                 << actual_csv.string() << " against " << ref_csv.string() << "):\n"
+                                 << data_diff;
+
+  // 2. the pixels
+  const bool exact = ref == pinned && fs::exists(ref / "renderer.txt") &&
+                     trim(read_text(ref / "renderer.txt")) == trim(renderer);
+  const granudrag::render::Image a = granudrag::render::read_png(actual_png.string());
+  const granudrag::render::Image e = granudrag::render::read_png(ref_png.string());
+  bool ok = a.width == e.width && a.height == e.height;
+  std::ostringstream why;
+  if (!ok) {
+    why << "size " << a.width << "x" << a.height << ", expected " << e.width << "x" << e.height;
+  } else {
+    const auto d = granudrag::render::compare_images(a, e);
+    ok = exact ? d.differing == 0 : d.rms <= kPixelRmsTol;
+    why << "RMS " << d.rms << " (0-255), largest channel difference " << d.max_abs << ", "
+        << d.differing << " pixel(s) differ; allowed: "
+        << (exact ? std::string("none (pinned renderer ") + renderer + ")"
+                  : "RMS <= " + std::to_string(kPixelRmsTol) + " (reference made by " +
+                        ref.filename().string() + ", renderer here " + renderer + ")");
+  }
+  if (!ok) {
+    fs::create_directories(kFailureDir);
+    const fs::path out_actual = kFailureDir / (name + ".actual.png");
+    const fs::path out_expected = kFailureDir / (name + ".expected.png");
+    const fs::path out_diff = kFailureDir / (name + ".diff.png");
+    fs::copy_file(actual_png, out_actual, fs::copy_options::overwrite_existing);
+    fs::copy_file(ref_png, out_expected, fs::copy_options::overwrite_existing);
+    if (a.width == e.width && a.height == e.height)
+      granudrag::render::write_diff_png(a, e, out_diff.string());
+    why << "\n  actual:   " << out_actual.string() << "\n  expected: " << out_expected.string()
+        << (a.width == e.width && a.height == e.height ? "\n  diff:     " + out_diff.string()
+                                                       : std::string());
+  }
+  EXPECT_TRUE(ok) << name << ": the pixels changed: " << why.str();
+}
+
+INSTANTIATE_TEST_SUITE_P(CiProfile, FigureRegression, ::testing::ValuesIn(kFigures),
+                         [](const ::testing::TestParamInfo<const char*>& info) {
+                           return std::string(info.param);
+                         });
+
+}  // namespace
