@@ -5,17 +5,16 @@
 namespace granudrag::pipeline {
 
 const std::vector<std::string>& scene_keys() {
-  static const std::vector<std::string> keys = {"scene.size_ratio", "scene.D",
-                                                "scene.intruder_density", "scene.N_intruder",
-                                                "scene.Delta"};
+  static const std::vector<std::string> keys = {
+      "scene.size_ratio", "scene.D", "scene.intruder_density", "scene.N_intruder", "scene.Delta"};
   return keys;
 }
 
 const std::vector<std::string>& dynamics_keys() {
   static const std::vector<std::string> keys = {
-      "contact.k_n",   "contact.k_t",     "contact.eta_n",   "contact.eta_t",
-      "contact.mu",    "contact.rotation", "bottom.mu_b",    "bottom.g",
-      "bottom.law",    "intruder.motion", "integration.dt", "integration.tc_fraction"};
+      "contact.k_n", "contact.k_t",      "contact.eta_n",  "contact.eta_t",
+      "contact.mu",  "contact.rotation", "bottom.mu_b",    "bottom.g",
+      "bottom.law",  "intruder.motion",  "integration.dt", "integration.tc_fraction"};
   return keys;
 }
 
@@ -53,13 +52,12 @@ dem::DynamicsParams dynamics_from(const StageContext& ctx, const dem::Scene& sce
   p.mu_bottom = ctx.real("bottom.mu_b");
   p.gravity = ctx.real("bottom.g");
   p.bottom_friction = ctx.string("bottom.law") == "sign" ? dem::BottomFriction::NaiveSign
-                                                        : dem::BottomFriction::Implicit;
+                                                         : dem::BottomFriction::Implicit;
   p.intruder_motion = ctx.string("intruder.motion") == "independent"
                           ? dem::IntruderMotion::Independent
                           : dem::IntruderMotion::RigidGroup;
   double dt = ctx.real("integration.dt");
-  if (dt == 0.0)
-    dt = ctx.real("integration.tc_fraction") * dem::shortest_collision_time(scene, p.contact);
+  if (dt == 0.0) dt = dem::automatic_time_step(scene, p, ctx.real("integration.tc_fraction"));
   p.dt = dt;
   p.threads = ctx.threads();
   dem::check_time_step(p.dt, scene, p);  // refuses an unstable dt with the bound it breaks

@@ -71,12 +71,30 @@ double shortest_collision_time(const Scene& scene, const ContactParams& c) {
 }
 
 double default_time_step(const Scene& scene, const ContactParams& c) {
-  return shortest_collision_time(scene, c) / kStepsPerCollision;
+  DynamicsParams p;
+  p.contact = c;
+  return automatic_time_step(scene, p);
+}
+
+double automatic_time_step(const Scene& scene, const DynamicsParams& p, double tc_fraction) {
+  const ContactParams& c = p.contact;
+  const double m = scene.small_mass;
+  const double m_eff_n = effective_mass(m, m);
+  const double m_eff_t = p.rotation ? m / 6.0 : m_eff_n;
+  const double tc =
+      std::min(shortest_collision_time(scene, c), 2.0 * kPi * std::sqrt(m_eff_n / c.kn));
+  double dt = tc_fraction * tc;
+  dt = std::min(dt, 2.0 * std::sqrt(m_eff_n / c.kn) / 8.0);
+  if (c.kt > 0) dt = std::min(dt, 2.0 * std::sqrt(m_eff_t / c.kt) / 8.0);
+  if (c.eta_n > 0) dt = std::min(dt, 2.0 * m_eff_n / c.eta_n / 4.0);
+  if (c.eta_t > 0) dt = std::min(dt, 2.0 * m_eff_t / c.eta_t / 4.0);
+  return dt;
 }
 
 void check_time_step(double dt, const Scene& scene, const DynamicsParams& p) {
   if (!(dt > 0.0) || !std::isfinite(dt))
-    throw std::invalid_argument("dem: time step dt = " + fmt(dt) + " t0 must be positive and finite");
+    throw std::invalid_argument("dem: time step dt = " + fmt(dt) +
+                                " t0 must be positive and finite");
   const ContactParams& c = p.contact;
   const double m = scene.small_mass;
   const double m_eff_n = effective_mass(m, m);
@@ -89,22 +107,28 @@ void check_time_step(double dt, const Scene& scene, const DynamicsParams& p) {
   };
   const Bound bounds[] = {
       {"normal spring 2 sqrt(m_eff/k_n)", 2.0 * std::sqrt(m_eff_n / c.kn)},
-      {"tangential spring 2 sqrt(m_eff_t/k_t)", c.kt > 0 ? 2.0 * std::sqrt(m_eff_t / c.kt) : std::numeric_limits<double>::infinity()},
-      {"normal dashpot 2 m_eff/eta_n", c.eta_n > 0 ? 2.0 * m_eff_n / c.eta_n : std::numeric_limits<double>::infinity()},
-      {"tangential dashpot 2 m_eff_t/eta_t", c.eta_t > 0 ? 2.0 * m_eff_t / c.eta_t : std::numeric_limits<double>::infinity()},
+      {"tangential spring 2 sqrt(m_eff_t/k_t)",
+       c.kt > 0 ? 2.0 * std::sqrt(m_eff_t / c.kt) : std::numeric_limits<double>::infinity()},
+      {"normal dashpot 2 m_eff/eta_n",
+       c.eta_n > 0 ? 2.0 * m_eff_n / c.eta_n : std::numeric_limits<double>::infinity()},
+      {"tangential dashpot 2 m_eff_t/eta_t",
+       c.eta_t > 0 ? 2.0 * m_eff_t / c.eta_t : std::numeric_limits<double>::infinity()},
   };
   for (const Bound& b : bounds) {
     if (!(dt < b.value)) {
-      throw std::invalid_argument("dem: time step dt = " + fmt(dt) + " t0 is beyond the stability bound of the " + b.what +
-                                  " = " + fmt(b.value) + " t0 (small-small pair); use dt <= t_c/" + fmt(kStepsPerCollision) +
-                                  " = " + fmt(default_time_step(scene, c)) + " t0");
+      throw std::invalid_argument(
+          "dem: time step dt = " + fmt(dt) + " t0 is beyond the stability bound of the " + b.what +
+          " = " + fmt(b.value) + " t0 (small-small pair); the automatic step (dt = 0) is " +
+          fmt(automatic_time_step(scene, p)) + " t0");
     }
   }
 }
 
 double resolve_time_step(const Scene& scene, const DynamicsParams& p) {
-  const double dt = p.dt > 0.0 ? p.dt : default_time_step(scene, p.contact);
-  if (p.dt < 0.0) throw std::invalid_argument("dem: time step dt = " + fmt(p.dt) + " t0 must be positive (0 selects the default)");
+  const double dt = p.dt > 0.0 ? p.dt : automatic_time_step(scene, p);
+  if (p.dt < 0.0)
+    throw std::invalid_argument("dem: time step dt = " + fmt(p.dt) +
+                                " t0 must be positive (0 selects the default)");
   check_time_step(dt, scene, p);
   return dt;
 }
@@ -115,7 +139,8 @@ std::int64_t wall_count(const Scene& scene) {
 }
 
 double intruder_y(const Scene& scene, int k) {
-  if (scene.n_intruders == 2) return k == 0 ? -0.5 * scene.intruder_spacing : 0.5 * scene.intruder_spacing;
+  if (scene.n_intruders == 2)
+    return k == 0 ? -0.5 * scene.intruder_spacing : 0.5 * scene.intruder_spacing;
   if (scene.n_intruders == 3) return (k - 1) * scene.intruder_spacing;
   return 0.0;
 }
@@ -127,23 +152,30 @@ void validate_scene(const Scene& s) {
   if (s.n_small < 0 || s.n_large < 0) bad("mobile counts must be >= 0");
   if (!(s.small_diameter > 0) || !(s.large_diameter > 0)) bad("diameters must be positive");
   if (!(s.small_mass > 0)) bad("small_mass must be positive");
-  if (s.n_intruders < 0 || s.n_intruders > 3) bad("n_intruders = " + std::to_string(s.n_intruders) + " must be in [0, 3]");
+  if (s.n_intruders < 0 || s.n_intruders > 3)
+    bad("n_intruders = " + std::to_string(s.n_intruders) + " must be in [0, 3]");
   if (s.n_intruders > 0 && !(s.intruder_diameter > 0)) bad("intruder_diameter must be positive");
   if (s.n_intruders > 0 && !(s.intruder_density > 0 && std::isfinite(s.intruder_density)))
     bad("intruder_density = " + fmt(s.intruder_density) + " must be positive");
   if (s.n_intruders >= 2 && !(s.intruder_spacing >= s.intruder_diameter))
-    bad("intruder_spacing = " + fmt(s.intruder_spacing) + " d must be >= intruder_diameter = " + fmt(s.intruder_diameter) + " d");
+    bad("intruder_spacing = " + fmt(s.intruder_spacing) +
+        " d must be >= intruder_diameter = " + fmt(s.intruder_diameter) + " d");
   if (s.walls) {
     const double n = s.lx / s.small_diameter;
     if (std::fabs(n - std::round(n)) > 1e-9 * n)
-      bad("lx = " + fmt(s.lx) + " d must be an integer multiple of the small diameter (wall disks spaced d)");
+      bad("lx = " + fmt(s.lx) +
+          " d must be an integer multiple of the small diameter (wall disks spaced d)");
   }
   const double dmax = std::max(s.small_diameter, s.large_diameter);
   if (s.lx < 3.0 * dmax) bad("lx = " + fmt(s.lx) + " d must be at least 3 large diameters");
   if (s.n_intruders > 0) {
-    const double extent = s.intruder_diameter + (s.n_intruders - 1) * (s.n_intruders == 2 ? s.intruder_spacing : 2 * s.intruder_spacing);
-    if (s.walls && extent >= s.ly) bad("intruders do not fit between the walls (ly = " + fmt(s.ly) + " d)");
-    if (s.lx < s.intruder_diameter + 2.0 * dmax) bad("lx = " + fmt(s.lx) + " d is too small for the intruder diameter");
+    const double extent =
+        s.intruder_diameter +
+        (s.n_intruders - 1) * (s.n_intruders == 2 ? s.intruder_spacing : 2 * s.intruder_spacing);
+    if (s.walls && extent >= s.ly)
+      bad("intruders do not fit between the walls (ly = " + fmt(s.ly) + " d)");
+    if (s.lx < s.intruder_diameter + 2.0 * dmax)
+      bad("lx = " + fmt(s.lx) + " d is too small for the intruder diameter");
   }
 }
 
@@ -151,8 +183,10 @@ double nominal_packing_fraction(const Scene& s) {
   const double area_disks = kPi / 4.0 *
                             (static_cast<double>(s.n_small) * s.small_diameter * s.small_diameter +
                              static_cast<double>(s.n_large) * s.large_diameter * s.large_diameter);
-  const double area_walls = kPi / 8.0 * static_cast<double>(wall_count(s)) * s.small_diameter * s.small_diameter;
-  const double area_intruders = kPi / 4.0 * s.n_intruders * s.intruder_diameter * s.intruder_diameter;
+  const double area_walls =
+      kPi / 8.0 * static_cast<double>(wall_count(s)) * s.small_diameter * s.small_diameter;
+  const double area_intruders =
+      kPi / 4.0 * s.n_intruders * s.intruder_diameter * s.intruder_diameter;
   return (area_disks + area_walls + area_intruders) / (s.lx * s.ly);
 }
 

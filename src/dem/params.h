@@ -21,18 +21,23 @@ namespace granudrag::dem {
 // Another module solves the system size (paper App. A); the engine takes Lx,
 // Ly and the counts as given.
 struct Scene {
-  double lx = 62.0;                 // box width (periodic in x), d; an integer multiple of small_diameter when walls are on
-  double ly = 94.98383;             // distance between the wall lines y = -ly/2 and y = +ly/2, d
-  std::int64_t n_small = 1938;      // mobile disks of diameter small_diameter, 1
-  std::int64_t n_large = 1938;      // mobile disks of diameter large_diameter, 1
-  double small_diameter = 1.0;      // d
-  double large_diameter = 1.4;      // d
-  double small_mass = 1.0;          // m; every disk has mass small_mass (d_i / small_diameter)^2 (equal areal density)
-  bool walls = true;                // bumpy walls: lx / small_diameter fixed small disks on each line y = +-ly/2, spaced small_diameter
+  double lx = 62.0;      // box width (periodic in x), d; an integer multiple of small_diameter when
+                         // walls are on
+  double ly = 94.98383;  // distance between the wall lines y = -ly/2 and y = +ly/2, d
+  std::int64_t n_small = 1938;  // mobile disks of diameter small_diameter, 1
+  std::int64_t n_large = 1938;  // mobile disks of diameter large_diameter, 1
+  double small_diameter = 1.0;  // d
+  double large_diameter = 1.4;  // d
+  double small_mass =
+      1.0;  // m; every disk has mass small_mass (d_i / small_diameter)^2 (equal areal density)
+  bool walls = true;  // bumpy walls: lx / small_diameter fixed small disks on each line y = +-ly/2,
+                      // spaced small_diameter
   int n_intruders = 2;              // 0, 1, 2 or 3
   double intruder_diameter = 10.0;  // D, d; mass (D/d)^2 m
-  double intruder_density = 1.0;    // intruder areal density over the disks': M = density (D/d)^2 m, 1
-  double intruder_spacing = 20.0;   // Delta, d: centres at (0, +-Delta/2) for two, (0, 0) and (0, +-Delta) for three, (0, 0) for one
+  double intruder_density =
+      1.0;  // intruder areal density over the disks': M = density (D/d)^2 m, 1
+  double intruder_spacing = 20.0;  // Delta, d: centres at (0, +-Delta/2) for two, (0, 0) and (0,
+                                   // +-Delta) for three, (0, 0) for one
 };
 
 // The paper scene for two intruders at phi = 0.80 (App. A: Lx = 62 d,
@@ -51,30 +56,34 @@ struct ContactParams {
 };
 
 enum class BottomFriction {
-  Implicit,   // default: stick (v = 0 exactly) when the trial speed is within mu_b g dt, else remove mu_b g dt along v
+  Implicit,  // default: stick (v = 0 exactly) when the trial speed is within mu_b g dt, else remove
+             // mu_b g dt along v
   NaiveSign,  // explicit -mu_b m g v/|v|, kept for comparison (jitters around v = 0)
   Off,        // no bottom friction
 };
 
 enum class IntruderMotion {
-  RigidGroup,   // default: all intruders share one x velocity (total mass, total force), spacing fixed
+  RigidGroup,   // default: all intruders share one x velocity (total mass, total force), spacing
+                // fixed
   Independent,  // each intruder moves in x under its own contact force plus F_drag
 };
 
 // Everything the integrator needs besides the scene and the state.
 struct DynamicsParams {
   ContactParams contact;
-  double mu_bottom = 0.2;       // mu_b, 1
-  double gravity = 1.0e-4;      // g, k_n d / m
+  double mu_bottom = 0.2;   // mu_b, 1
+  double gravity = 1.0e-4;  // g, k_n d / m
   BottomFriction bottom_friction = BottomFriction::Implicit;
-  bool rotation = false;        // rotational degrees of freedom of the mobile disks (inertia m r^2 / 2); intruders never rotate
+  bool rotation = false;  // rotational degrees of freedom of the mobile disks (inertia m r^2 / 2);
+                          // intruders never rotate
   IntruderMotion intruder_motion = IntruderMotion::RigidGroup;
-  double drag_force = 0.0;      // F_drag on each intruder along +x, k_n d
-  double dt = 0.0;              // time step, t0; 0 selects default_time_step()
-  double neighbor_skin = 0.3;   // Verlet skin of the disk-disk neighbour list, d
-  double intruder_skin = 1.0;   // Verlet skin of the intruder candidate lists, d
-  double max_overlap_fraction = 0.25;  // watchdog: overlap / smaller diameter of the pair above this stops the run, 1
-  int threads = 1;              // OpenMP threads; never changes results
+  double drag_force = 0.0;     // F_drag on each intruder along +x, k_n d
+  double dt = 0.0;             // time step, t0; 0 selects automatic_time_step()
+  double neighbor_skin = 0.3;  // Verlet skin of the disk-disk neighbour list, d
+  double intruder_skin = 1.0;  // Verlet skin of the intruder candidate lists, d
+  double max_overlap_fraction =
+      0.25;         // watchdog: overlap / smaller diameter of the pair above this stops the run, 1
+  int threads = 1;  // OpenMP threads; never changes results
 };
 
 // Effective mass m_i m_j / (m_i + m_j); a fixed partner has infinite mass.
@@ -95,6 +104,17 @@ double shortest_collision_time(const Scene& scene, const ContactParams& c);
 // paper's parameters (see docs: e_n within 1.3% of exp(-pi) there).
 inline constexpr double kStepsPerCollision = 50.0;
 double default_time_step(const Scene& scene, const ContactParams& c);
+
+// The automatic time step: `tc_fraction` times the small-small collision
+// time, where t_c is capped at the undamped full period 2 pi sqrt(m_eff/k_n)
+// (t_c diverges at critical damping and is undefined beyond it), and never
+// more than 1/8 of either spring bound or 1/4 of either dashpot bound of
+// check_time_step() (strong damping, e_n -> 0, would otherwise put the step
+// beyond the explicit dashpot limit 2 m_eff/eta). For the paper's parameters
+// (t_c = pi t0) none of the caps binds: dt = tc_fraction pi t0, 0.0628 t0 at
+// the default fraction 1/50, with or without rotation.
+double automatic_time_step(const Scene& scene, const DynamicsParams& p,
+                           double tc_fraction = 1.0 / kStepsPerCollision);
 
 // Stability bounds of the explicit scheme for the lightest pair (the
 // small-small pair: m_eff = m/2; with rotation the tangential effective mass

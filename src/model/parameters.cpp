@@ -74,7 +74,7 @@ io::Schema build() {
                "rigid: the intruders move together at fixed spacing; independent: each in x"));
   // --- time integration
   s.add(real("integration.dt", 0.0, "sqrt(m/k_n)", non_negative(),
-             "time step; 0 means tc_fraction times the small-small collision time"));
+             "time step; 0 means automatic: tc_fraction times the small-small collision time, capped by the stability bounds (dem::automatic_time_step)"));
   s.add(real("integration.tc_fraction", 0.02, "1", open_closed(0.0, 0.5),
              "dt as a fraction of the shortest collision time t_c when dt = 0"));
   // --- packing

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 
@@ -58,8 +59,9 @@ TEST(AiryFourier, LeastSquaresOnNonUniformAnglesIsExactForATrigPolynomial) {
   const ga::FourierSeries g = ga::fourier_least_squares(th, v, 8);
   EXPECT_LT((g.c - f.c).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((g.s - f.s).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_THROW(ga::fourier_least_squares(std::vector<double>(16, 0.0), std::vector<double>(16, 0.0), 8),
-               std::invalid_argument);
+  EXPECT_THROW(
+      ga::fourier_least_squares(std::vector<double>(16, 0.0), std::vector<double>(16, 0.0), 8),
+      std::invalid_argument);
 }
 
 TEST(AiryFourier, UniformDFTIsExactAndEqualsLeastSquares) {
@@ -135,7 +137,8 @@ TEST(AiryFit, Table1AgreesWithExactProjectionExceptTheDocumentedMisprint) {
     // C from Table 1 equals C from the exact projection.
     const ga::AiryFitMatrix Ce = ga::airy_fit_matrix(M), Ct = ga::airy_fit_matrix(T);
     for (int i = 0; i < ga::kAiryUnknowns; ++i) {
-      EXPECT_LT((Ce.col(i) - Ct.col(i)).cwiseAbs().maxCoeff(), 1e-12 * Ce.col(i).cwiseAbs().maxCoeff());
+      EXPECT_LT((Ce.col(i) - Ct.col(i)).cwiseAbs().maxCoeff(),
+                1e-12 * Ce.col(i).cwiseAbs().maxCoeff());
     }
   }
 }
@@ -163,8 +166,10 @@ TEST(AiryFit, FourierMatrixEqualsUniformDFTWhenStressIsPeriodic) {
   const double scale = MX.cwiseAbs().maxCoeff();
   for (int c = 0; c < 3; ++c) {
     for (int n = 0; n <= 8; ++n) {
-      EXPECT_NEAR(f[c].c[n], MX[ga::airy_fourier_row(static_cast<ga::AiryComponent>(c), true, n)], 1e-13 * scale);
-      EXPECT_NEAR(f[c].s[n], MX[ga::airy_fourier_row(static_cast<ga::AiryComponent>(c), false, n)], 1e-13 * scale);
+      EXPECT_NEAR(f[c].c[n], MX[ga::airy_fourier_row(static_cast<ga::AiryComponent>(c), true, n)],
+                  1e-13 * scale);
+      EXPECT_NEAR(f[c].s[n], MX[ga::airy_fourier_row(static_cast<ga::AiryComponent>(c), false, n)],
+                  1e-13 * scale);
     }
   }
 }
@@ -176,7 +181,8 @@ TEST(AiryFit, ConditionNumbers) {
   const double expected[3][2] = {{15.0, 9.264e5}, {20.0, 1.260e7}, {30.0, 4.884e8}};
   for (const auto& e : expected) {
     const ga::Bipolar g(e[0], 10.0);
-    const ga::AiryFitResult r = ga::airy_fit_solve(ga::airy_fit_matrix(g), ga::AirySurfaceVector::Ones());
+    const ga::AiryFitResult r =
+        ga::airy_fit_solve(ga::airy_fit_matrix(g), ga::AirySurfaceVector::Ones());
     EXPECT_EQ(r.rank, 35);
     EXPECT_NEAR(r.cond / e[1], 1.0, 1e-3) << e[0];
     EXPECT_LT(r.cond_scaled, 100.0) << e[0];
@@ -207,7 +213,8 @@ TEST(AiryFit, RecoversKnownXFromSyntheticSurfaceData) {
       };
       const ga::AiryFitResult r = ga::airy_fit(g, comp(0), comp(1), comp(2));
       const double err = (r.X - X).norm() / X.norm();
-      EXPECT_LT(err, balanced ? 1e-12 : bound_unbalanced[k]) << "Delta " << Delta << " balanced " << balanced;
+      EXPECT_LT(err, balanced ? 1e-12 : bound_unbalanced[k])
+          << "Delta " << Delta << " balanced " << balanced;
       EXPECT_LT(r.residual, 1e-13);
     }
     ++k;
@@ -233,8 +240,9 @@ TEST(AiryFit, RecoversXFromUniformSurfaceSamples) {
     tt[k] = s.tt;
   }
   const double t0 = -pi + pi / N;
-  const ga::AiryFitResult r = ga::airy_fit(g, ga::fourier_dft_uniform(rr, 8, t0), ga::fourier_dft_uniform(rt, 8, t0),
-                                           ga::fourier_dft_uniform(tt, 8, t0));
+  const ga::AiryFitResult r =
+      ga::airy_fit(g, ga::fourier_dft_uniform(rr, 8, t0), ga::fourier_dft_uniform(rt, 8, t0),
+                   ga::fourier_dft_uniform(tt, 8, t0));
   EXPECT_LT((r.X - X).norm() / X.norm(), 1e-11);
 }
 
@@ -294,4 +302,30 @@ TEST(AiryFit, ReconstructionOnAGrid) {
   }
   EXPECT_EQ(nan, inside);
   EXPECT_EQ(inside, 2u * 69u);  // lattice points strictly inside a circle of radius 5: 69
+}
+
+// Extreme geometries (docs/stability.md): nearly touching intruders
+// (Delta - D = 2, 1, 0.5 d) and far apart ones (Delta = 40, 60 d, where the
+// A8-type columns grow like cosh(10 rho0)). Column equilibration keeps the
+// scaled system well conditioned throughout, so a balanced X (every term
+// O(1) on the surface) comes back to 1e-10; the raw condition number is
+// reported (and the fit stage refuses cond_scaled above fit.max_cond).
+TEST(AiryFit, ExtremeGapsStaySolvableAfterScaling) {
+  for (double Delta : {10.5, 11.0, 12.0, 40.0, 60.0}) {
+    const ga::Bipolar g(Delta, 10.0);
+    const ga::AiryCoefficients X = random_X(300, g.rho0(), true);
+    const auto comp = [&](int c) {
+      return ga::fourier_project([&](double t) {
+        const ga::BipolarStress s = ga::airy_stress_bipolar(X, g.a(), g.rho0(), t);
+        return c == 0 ? s.rr : (c == 1 ? s.rt : s.tt);
+      });
+    };
+    const ga::AiryFitResult r = ga::airy_fit(g, comp(0), comp(1), comp(2));
+    const double err = (r.X - X).norm() / X.norm();
+    std::printf("Delta/D = %.2f (rho0 = %.3f): cond %.3g, scaled %.3g, rank %d, X error %.2e\n",
+                Delta / 10.0, g.rho0(), r.cond, r.cond_scaled, r.rank, err);
+    EXPECT_EQ(r.rank, 35) << Delta;
+    EXPECT_LT(r.cond_scaled, 1e3) << Delta;
+    EXPECT_LT(err, 1e-10) << Delta;
+  }
 }
