@@ -1,4 +1,4 @@
-// The `granudrag` command: run, status, show.
+// The `granudrag` command: run, status, show, report.
 //
 // Exit codes: 0 success; 2 usage or configuration error (nothing ran, nothing
 // was written); 1 a task failed (its artifact was not written).
@@ -12,6 +12,7 @@
 #include "model/parameters.h"
 #include "pipeline/graph.h"
 #include "pipeline/progress.h"
+#include "pipeline/report.h"
 #include "pipeline/runner.h"
 #include "pipeline/store.h"
 
@@ -143,6 +144,25 @@ int cmd_show(const Common& c, const std::string& what, bool as_json) {
   return intact ? kExitOk : kExitFailed;
 }
 
+// Writes <out>/reproduction.md and <out>/reproduction.csv from the cached
+// artifacts of the config; runs no stage (pipeline/report.h).
+int cmd_report(const Common& c) {
+  io::Config config = io::load_config(c.config, model::paper_schema());
+  pipeline::ArtifactStore store(pipeline::ArtifactStore::default_root(c.cache));
+  pipeline::Report report = pipeline::make_report(config, c.config, store);
+  const fs::path out(c.out);
+  fs::create_directories(out);
+  pipeline::write_file_atomically(out / "reproduction.md", pipeline::report_markdown(report));
+  pipeline::write_file_atomically(out / "reproduction.csv", pipeline::report_csv(report));
+  int not_computed = 0;
+  for (const auto& r : report.rows) not_computed += r.verdict.rfind("not computed", 0) == 0;
+  std::cout << "granudrag: " << report.rows.size() << " number(s), " << not_computed
+            << " not computed (cache " << store.root().string()
+            << "): " << (out / "reproduction.md").string() << ", "
+            << (out / "reproduction.csv").string() << "\n";
+  return kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -175,6 +195,13 @@ int main(int argc, char** argv) {
   show->add_flag("--json", as_json, "machine-readable output");
   show->add_option("--cache", common.cache, "cache folder (default $GRANUDRAG_CACHE or ./cache)");
 
+  auto* report = app.add_subcommand(
+      "report", "write the paper's numbers beside ours, read from the cache (runs no stage)");
+  report->add_option("config", common.config, "configuration file (YAML)")->required();
+  report->add_option("--cache", common.cache, "cache folder (default $GRANUDRAG_CACHE or ./cache)");
+  report->add_option("--out", common.out,
+                     "folder for reproduction.md and reproduction.csv (default ./out)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -186,6 +213,7 @@ int main(int argc, char** argv) {
     if (run->parsed()) return cmd_run(common, targets, jobs, force, threads);
     if (status->parsed()) return cmd_status(common, targets);
     if (show->parsed()) return cmd_show(common, artifact, as_json);
+    if (report->parsed()) return cmd_report(common);
   } catch (const io::ConfigError& e) {
     std::cerr << "granudrag: configuration error:\n" << e.what() << "\n";
     return kExitUsage;

@@ -1,0 +1,1123 @@
+// The reproduction report (pipeline/report.h): one row per number the paper
+// states, ours read from the cached artifacts of the config.
+//
+// Where the numbers come from (the same points the figures draw):
+//   size            the size task at the base point (App. A)
+//   e_n             a head-on two-disk collision run here (Sec. 2)
+//   yield           the points of fig4_yield (Fig. 4, Sec. 3.1)
+//   F-V orderings   the steady points of fig2_delta, fig2_phi, figA1_three
+//                   (Figs. 2, A.1), grouped like the figures: one series per
+//                   (N_intruder, Delta, phi), one point per force
+//   Airy fit, lift  the fit point of stress_fields (Figs. 6-9), and the lift
+//                   of the moving steady runs
+// Every comparison of two speeds uses the steady means and their standard
+// errors: an ordering "holds" at a force when the difference exceeds twice
+// its combined standard error, is "reversed" beyond minus twice, and is
+// "within errors" between; a stuck run counts as V = 0 exactly.
+#include "pipeline/report.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <deque>
+#include <filesystem>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <tuple>
+
+#include "analysis/airy_stress.h"
+#include "dem/dem.h"
+#include "pipeline/dem_bridge.h"
+#include "pipeline/stage.h"
+
+namespace granudrag::pipeline {
+
+namespace {
+
+// The paper's numbers (kubota-ishikawa-takada-two-intruders.tex).
+constexpr double kPaperLTruncated = 62.65;    // App. A: "L/d = 62.65..." (digits cut, not rounded)
+constexpr double kPaperLx = 62.0;             // App. A, d
+constexpr double kPaperLy = 94.96;            // App. A, d
+constexpr double kPaperRestitution = 4.3e-2;  // Sec. 2: e_n = e_t = 4.3e-2
+constexpr double kPaperYieldForce = 1.8e-2;   // Sec. 3.1: F_Y = 1.8e-2 k_n d at mu_b = 0.2
+constexpr double kPaperYieldRatio = 9.2e2;    // Fig. 4, Sec. 4: F_Y = 9.2e2 mu_b m g
+constexpr double kPaperYieldMuB = 0.2;        // the mu_b of the stated F_Y
+constexpr double kPaperYieldDelta = 15.0;     // d, Fig. 4 is at Delta = 15d
+constexpr int kPaperN = 4000;                 // App. A: all disks, wall disks included
+
+// A task of the report that needs no artifact of its own: lets the report
+// read the dynamics keys through StageContext (and so through dynamics_from,
+// the same code the DEM stages use).
+class ReportContextStage final : public Stage {
+ public:
+  std::string name() const override { return "report"; }
+  int version() const override { return 1; }
+  std::string description() const override { return "the reproduction report (not a stage)"; }
+  std::vector<std::string> upstream() const override { return {}; }
+  std::vector<std::string> keys() const override { return dynamics_keys(); }
+  StageResult run(const StageContext&) const override {
+    throw std::logic_error("the report context stage does not run");
+  }
+};
+
+constexpr const char* kLiftNote =
+    "Lift: positive = attraction toward the other intruder. Stuck pair: `lift/direct` of the "
+    "stress_fields fit artifact (contact forces on each intruder averaged over the frames and "
+    "seeds; ± the standard error over seeds from `lift/direct_seed`), the setting of the "
+    "paper's Fig. 9. Moving pair: the `lift` of every moving steady run of fig2_delta and "
+    "fig2_phi, each intruder counted when |lift| exceeds 2 of its standard errors.";
+
+class NullProgress final : public TaskProgress {
+ public:
+  void update(double, double, const std::string&) override {}
+  void note(const std::string&) override {}
+};
+
+// ---- number text ------------------------------------------------------------
+
+std::string sig(double v, int digits = 3) {
+  if (std::isnan(v)) return "nan";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+std::string signed_sig(double v, int digits = 2) {
+  if (std::isnan(v)) return "nan";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%+.*g", digits, v);
+  return buf;
+}
+
+std::string fixed(double v, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+std::string plus_minus(double v, double e, int digits = 3) {
+  if (!(e > 0)) return sig(v, digits);
+  return sig(v, digits) + " ± " + sig(e, 2);
+}
+
+std::string percent(double relative) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%+.2g%%", 100.0 * relative);
+  return buf;
+}
+
+std::string join(const std::vector<std::string>& parts, const std::string& sep) {
+  std::string out;
+  for (const auto& p : parts) out += (out.empty() ? "" : sep) + p;
+  return out;
+}
+
+std::string force_list(const std::vector<double>& forces) {
+  std::vector<std::string> parts;
+  for (double f : forces) parts.push_back(sig(f, 4));
+  return join(parts, ", ");
+}
+
+// Agreement of an interval [lo, hi] of ours with the paper's value known to
+// within +-paper_tolerance (half a unit of its last printed digit): they
+// agree when the intervals meet; otherwise the verdict gives the relative
+// difference ours/paper - 1 of our central value (negative: smaller in
+// magnitude than the paper's, whatever the sign).
+std::string numeric_verdict(double ours, double lo, double hi, double paper,
+                            double paper_tolerance) {
+  if (std::isnan(ours)) return "not resolved";
+  if (std::isnan(lo) || std::isnan(hi)) lo = hi = ours;
+  if (hi >= paper - paper_tolerance && lo <= paper + paper_tolerance) return "agrees";
+  return "differs by " + percent((ours - paper) / paper);
+}
+
+// ---- speeds -------------------------------------------------------------------
+
+struct SteadyPoint {
+  const Task* task = nullptr;
+  int n_intruder = 2;
+  double delta = 0, phi = 0, force = 0;
+  double v = 0, v_error = 0;  // V as drawn: 0 +- 0 for a stuck run
+  bool stuck = false;
+  std::vector<double> lift, lift_error;
+};
+
+// (N_intruder, Delta, phi): one F-V series, as the figures group them.
+using SeriesKey = std::tuple<int, double, double>;
+using Series = std::map<double, SteadyPoint>;  // by force
+
+enum class Order { Holds, Reversed, Within };
+
+Order compare_speeds(const SteadyPoint& faster, const SteadyPoint& slower) {
+  const double diff = faster.v - slower.v;
+  const double err = std::hypot(faster.v_error, slower.v_error);
+  if (faster.stuck && slower.stuck) return Order::Within;
+  if (diff > 2.0 * err) return Order::Holds;
+  if (diff < -2.0 * err) return Order::Reversed;
+  return Order::Within;
+}
+
+// Forces classified by whether the ordering holds between every pair of
+// neighbouring series present at that force.
+struct OrderingResult {
+  std::vector<double> holds, reversed, within;
+  int forces() const { return static_cast<int>(holds.size() + reversed.size() + within.size()); }
+};
+
+// `ordered`: series in the order of expected decreasing speed.
+OrderingResult ordering(const std::vector<const Series*>& ordered) {
+  std::set<double> forces;
+  for (const Series* s : ordered)
+    for (const auto& [f, p] : *s) forces.insert(f);
+  OrderingResult r;
+  for (double f : forces) {
+    std::vector<const SteadyPoint*> present;
+    for (const Series* s : ordered)
+      if (auto it = s->find(f); it != s->end()) present.push_back(&it->second);
+    if (present.size() < 2) continue;
+    bool all_hold = true, any_reversed = false;
+    for (std::size_t i = 0; i + 1 < present.size(); ++i) {
+      const Order o = compare_speeds(*present[i], *present[i + 1]);
+      all_hold = all_hold && o == Order::Holds;
+      any_reversed = any_reversed || o == Order::Reversed;
+    }
+    (any_reversed ? r.reversed : all_hold ? r.holds : r.within).push_back(f);
+  }
+  return r;
+}
+
+std::string ordering_text(const OrderingResult& r) {
+  std::vector<std::string> parts;
+  if (!r.holds.empty()) parts.push_back("holds at F = " + force_list(r.holds));
+  if (!r.within.empty()) parts.push_back("within 2σ at F = " + force_list(r.within));
+  if (!r.reversed.empty()) parts.push_back("reversed at F = " + force_list(r.reversed));
+  return join(parts, "; ");
+}
+
+std::string ordering_verdict(const OrderingResult& r) {
+  if (!r.reversed.empty()) return "differs: reversed at F = " + force_list(r.reversed);
+  if (!r.holds.empty())
+    return "agrees (beyond 2σ at " + std::to_string(r.holds.size()) + " of " +
+           std::to_string(r.forces()) + " forces)";
+  return "not resolved (within 2σ at every force)";
+}
+
+// ---- the builder ----------------------------------------------------------------
+
+class ReportBuilder {
+ public:
+  ReportBuilder(const io::Config& config, const std::string& path, ArtifactStore& store)
+      : config_(config), store_(store), graph_(TaskGraph::build(config, {})) {
+    report_.config_path = path;
+    report_.profile = profile_of(path);
+  }
+
+  Report build() {
+    size_rows();
+    restitution_row();
+    yield_rows();
+    speed_rows();
+    fit_rows();
+    report_.rows.assign(std::make_move_iterator(rows_.begin()),
+                        std::make_move_iterator(rows_.end()));
+    return std::move(report_);
+  }
+
+ private:
+  // ---- plumbing ----
+  const io::ArtifactData* load(const Task* t) {
+    const std::string id = t->stage->name() + "/" + t->key;
+    auto it = loaded_.find(id);
+    if (it == loaded_.end()) it = loaded_.emplace(id, store_.load(t->stage->name(), t->key)).first;
+    return it->second ? &*it->second : nullptr;
+  }
+
+  // The tasks of the points of an experiment targeting `stage` (empty if the
+  // config has no such experiment), built as TaskGraph::build builds them.
+  std::vector<const Task*> experiment(const std::string& name, const std::string& stage) {
+    std::vector<const Task*> out;
+    auto it = config_.experiments().find(name);
+    const Stage* s = find_stage(stage);
+    if (it == config_.experiments().end() || it->second.target != stage || !s) return out;
+    const io::Experiment& e = it->second;
+    for (const auto& point : e.points())
+      out.push_back(
+          &graph_.add(*s, config_.with(point, e.location.str() + " (experiment " + e.name + ")")));
+    return out;
+  }
+
+  std::string not_computed(const std::string& why = "") const {
+    std::string run = report_.profile.empty() ? "granudrag run " + report_.config_path
+                                              : "make paper PROFILE=" + report_.profile;
+    return "not computed (" + (why.empty() ? "" : why + "; ") + "run " + run + ")";
+  }
+
+  int note(const std::string& text) {
+    for (std::size_t i = 0; i < report_.notes.size(); ++i)
+      if (report_.notes[i] == text) return static_cast<int>(i + 1);
+    report_.notes.push_back(text);
+    return static_cast<int>(report_.notes.size());
+  }
+
+  ReportRow& add(std::string id, std::string quantity, std::string paper, double paper_value,
+                 int note_index) {
+    ReportRow r;
+    r.id = std::move(id);
+    r.quantity = std::move(quantity);
+    r.paper = std::move(paper);
+    r.paper_value = paper_value;
+    r.note = note_index;
+    r.ours = "—";
+    rows_.push_back(std::move(r));  // a deque: earlier rows stay where they are
+    return rows_.back();
+  }
+
+  static std::string cached_count(std::size_t cached, std::size_t total) {
+    if (cached == total) return "";
+    return " (" + std::to_string(cached) + " of " + std::to_string(total) + " points cached)";
+  }
+
+  // ---- App. A ----
+  void size_rows() {
+    const int n = note(
+        "Size: the `size` artifact at the base point (L, Lx, Ly, N_wall, n_small, n_large). "
+        "The paper's Ly = 94.96 d is Eq. (A.7) with L cut to the printed 62.65; ours keeps the "
+        "unrounded root. Its N_wall and mobile counts follow from Eq. (A.4) and N = 4000 "
+        "(1:1 by number).");
+    const Task* t = &graph_.add(*find_stage("size"), config_);
+    const io::ArtifactData* a = load(t);
+    ReportRow* rows[5] = {
+        &add("size.L", "L/d", "62.65…", kPaperLTruncated, n),
+        &add("size.Lx", "Lx", "62 d", kPaperLx, n), &add("size.Ly", "Ly", "94.96 d", kPaperLy, n),
+        &add("size.N_wall", "N_wall", "2⌊L/d⌋ = 124", 124, n),
+        &add("size.N_mobile", "mobile disks", "N − N_wall = 3876 (1:1)", kPaperN - 124, n)};
+    if (!a) {
+      for (ReportRow* r : rows) r->verdict = not_computed();
+      return;
+    }
+    const ComputeCost cost = compute_cost({t}, store_);
+    for (ReportRow* r : rows) r->cost = cost;
+    const double L = a->scalar("L"), Lx = a->scalar("Lx"), Ly = a->scalar("Ly");
+    const auto N_wall = a->scalar_int("N_wall");
+    const auto n_small = a->scalar_int("n_small"), n_large = a->scalar_int("n_large");
+    rows[0]->ours = fixed(L, 6);
+    rows[0]->ours_value = L;
+    // "62.65..." gives the leading digits: ours agrees when it starts with them.
+    rows[0]->verdict = L >= kPaperLTruncated && L < kPaperLTruncated + 0.01
+                           ? "agrees"
+                           : "differs by " + percent((L - kPaperLTruncated) / kPaperLTruncated);
+    rows[1]->ours = sig(Lx, 6) + " d";
+    rows[1]->ours_value = Lx;
+    rows[1]->verdict = numeric_verdict(Lx, Lx, Lx, kPaperLx, 0.0);
+    rows[2]->ours = fixed(Ly, 5) + " d";
+    rows[2]->ours_value = Ly;
+    rows[2]->verdict = numeric_verdict(Ly, Ly, Ly, kPaperLy, 0.005);
+    // Eq. (A.7) with the paper's printed (cut) L: is that where its Ly comes from?
+    const double Ly_of_cut_L =
+        config_.real("scene.aspect_ratio") * kPaperLTruncated * kPaperLTruncated / Lx;
+    if (rows[2]->verdict != "agrees" && std::fabs(Ly_of_cut_L - kPaperLy) < 0.005)
+      rows[2]->verdict += " (" + signed_sig(Ly - kPaperLy, 2) + " d; Eq. A.7 with L cut to " +
+                          sig(kPaperLTruncated, 4) + " gives " + fixed(Ly_of_cut_L, 2) + ")";
+    rows[3]->ours = std::to_string(N_wall);
+    rows[3]->ours_value = static_cast<double>(N_wall);
+    rows[3]->verdict = numeric_verdict(rows[3]->ours_value, kNoValue, kNoValue, 124, 0.0);
+    rows[4]->ours = std::to_string(n_small + n_large) + " (" + std::to_string(n_small) +
+                    " small + " + std::to_string(n_large) + " large)";
+    rows[4]->ours_value = static_cast<double>(n_small + n_large);
+    rows[4]->verdict = n_small == n_large ? numeric_verdict(rows[4]->ours_value, kNoValue, kNoValue,
+                                                            kPaperN - 124, 0.0)
+                                          : "differs: not 1:1";
+  }
+
+  // ---- Sec. 2 ----
+  void restitution_row() {
+    const int n = note(
+        "e_n: computed on the spot, not read from the cache: a head-on collision of two small "
+        "disks (m_eff = m/2) with the DEM engine (src/dem) at the config's contact law and time "
+        "step, bottom friction off, relative speed 0.1 d/t0; e_n = −v_n(after)/v_n(before). A "
+        "fixed step starts the contact anywhere inside a step, so the collision is run at 16 "
+        "onset phases: ours is their mean, the interval their range. The damped oscillator "
+        "gives exp(−π γ/ω) for the config's k_n, η_n.");
+    ReportRow& r = add("contact.e_n", "e_n, small–small collision",
+                       "4.3e-2 (Sec. 2, for η_t = η_n, k_t = k_n)", kPaperRestitution, n);
+    const auto t0 = std::chrono::steady_clock::now();
+    ReportContextStage stage;
+    NullProgress progress;
+    StageContext ctx(stage, config_, {}, progress, 1);
+    dem::Scene scene;
+    scene.lx = 40.0;
+    scene.ly = 40.0;
+    scene.n_small = 2;
+    scene.n_large = 0;
+    scene.walls = false;
+    scene.n_intruders = 0;
+    scene.small_diameter = 1.0;
+    scene.small_mass = 1.0;
+    dem::DynamicsParams p = dynamics_from(ctx, scene);
+    p.bottom_friction = dem::BottomFriction::Off;
+    const double v0 = 0.1, rc = 1.0;  // d/t0, contact distance d
+    const int phases = 16;
+    double sum = 0, lo = INFINITY, hi = -INFINITY;
+    int done = 0;
+    for (int k = 0; k < phases; ++k) {
+      const double gap = (2.0 + (k + 0.5) / phases) * v0 * p.dt;
+      const double sep = rc + gap;
+      dem::State st = dem::make_state(scene, {{-0.5 * sep, 0.0, false}, {0.5 * sep, 0.0, false}});
+      st.vx[0] = 0.5 * v0;
+      st.vx[1] = -0.5 * v0;
+      dem::Simulation sim(scene, p, st);
+      bool touched = false;
+      for (int step = 0; step < 100000; ++step) {
+        sim.run(1);
+        const dem::State now = sim.state();
+        const double dist = std::fabs(now.x[1] - now.x[0]);
+        if (dist < rc) touched = true;
+        if (touched && dist > rc) {
+          const double e = -(now.vx[0] - now.vx[1]) / v0;
+          sum += e;
+          lo = std::min(lo, e);
+          hi = std::max(hi, e);
+          ++done;
+          break;
+        }
+      }
+    }
+    r.cost.on_the_spot = true;
+    r.cost.wall_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.cost.threads = {1};
+    if (done != phases) {
+      r.verdict = "not resolved (a collision did not end)";
+      return;
+    }
+    const double mean = sum / phases;
+    const double analytic = dem::restitution_coefficient(p.contact.kn, p.contact.eta_n, 0.5);
+    r.ours_value = mean;
+    r.ours_lo = lo;
+    r.ours_hi = hi;
+    r.ours = sig(mean, 3) + " [" + sig(lo, 3) + ", " + sig(hi, 3) + "] at dt = " + sig(p.dt, 3) +
+             " t0 (analytic " + sig(analytic, 3) + "; computed on the spot)";
+    r.verdict = numeric_verdict(mean, mean, mean, kPaperRestitution, 0.05e-2);
+  }
+
+  // ---- Sec. 3.1, Fig. 4 ----
+  struct YieldPoint {
+    const Task* task;
+    double mu_b, g, delta, F_Y, F_lo, F_hi;
+    std::string status;
+    std::int64_t probes, creeping;
+  };
+
+  std::optional<YieldPoint> yield_point(const Task* t) {
+    const io::ArtifactData* a = load(t);
+    if (!a) return std::nullopt;
+    return YieldPoint{
+        t,
+        t->config.real("bottom.mu_b"),
+        t->config.real("bottom.g"),
+        t->config.real("scene.Delta"),
+        a->scalar("F_Y"),
+        a->scalar("F_lo"),
+        a->scalar("F_hi"),
+        a->has_attribute("status") ? a->attribute("status") : "",
+        static_cast<std::int64_t>(a->f64("probe_force").size()),
+        a->has("probes_creeping_on_max_time") ? a->scalar_int("probes_creeping_on_max_time") : 0};
+  }
+
+  static std::string bracket_text(double lo, double hi, int digits) {
+    return "[" + sig(lo, digits) + ", " + sig(hi, digits) + "]";
+  }
+
+  void yield_rows() {
+    const int n = note(
+        "F_Y: the `yield` artifact of each fig4_yield point (Delta = 15 d): the bracket [F_lo, "
+        "F_hi] of the search (largest force at which the pair was stuck, smallest at which it "
+        "moved, one packing) and its midpoint F_Y; F_Y/(mu_b m g) divides both by mu_b g "
+        "(m = 1, the small-disk mass). \"Nearly constant\" agrees when one value lies in every "
+        "bracket. Compute time: the search's probes (replayed from the cache) and their "
+        "upstream.");
+    const std::vector<const Task*> tasks = experiment("fig4_yield", "yield");
+    std::vector<YieldPoint> points;
+    for (const Task* t : tasks)
+      if (auto p = yield_point(t)) points.push_back(*p);
+    std::sort(points.begin(), points.end(),
+              [](const YieldPoint& a, const YieldPoint& b) { return a.mu_b < b.mu_b; });
+    auto describe = [](const YieldPoint& p, double scale, int digits) {
+      std::string s = sig(p.F_Y / scale, digits) + " " +
+                      bracket_text(p.F_lo / scale, p.F_hi / scale, digits) + ", " +
+                      std::to_string(p.probes) + " probes";
+      if (p.status != "done") s += ", search " + p.status;
+      if (p.creeping > 0)
+        s += ", " + std::to_string(p.creeping) + " counted moving while still creeping at max_time";
+      return s;
+    };
+
+    // F_Y at the paper's mu_b.
+    ReportRow& fy = add("yield.F_Y", "F_Y at μ_b = 0.2, Δ = 15d (k_n d)", "≃ 1.8e-2 (Sec. 3.1)",
+                        kPaperYieldForce, n);
+    const YieldPoint* at_paper = nullptr;
+    bool in_config = false;
+    for (const Task* t : tasks)
+      in_config = in_config || std::fabs(t->config.real("bottom.mu_b") - kPaperYieldMuB) < 1e-12;
+    for (const auto& p : points)
+      if (std::fabs(p.mu_b - kPaperYieldMuB) < 1e-12) at_paper = &p;
+    if (!at_paper) {
+      fy.verdict = in_config ? not_computed() : "not computed (fig4_yield has no μ_b = 0.2)";
+    } else {
+      fy.ours = describe(*at_paper, 1.0, 3);
+      if (std::fabs(at_paper->delta - kPaperYieldDelta) > 1e-12)
+        fy.ours += " (at Δ = " + sig(at_paper->delta) + "d)";
+      fy.ours_value = at_paper->F_Y;
+      fy.ours_lo = at_paper->F_lo;
+      fy.ours_hi = at_paper->F_hi;
+      fy.verdict =
+          numeric_verdict(at_paper->F_Y, at_paper->F_lo, at_paper->F_hi, kPaperYieldForce, 0.05e-2);
+      fy.cost = compute_cost({at_paper->task}, store_);
+    }
+
+    // F_Y / (mu_b m g) at every mu_b.
+    for (const Task* t : tasks) {
+      const double mu_b = t->config.real("bottom.mu_b");
+      ReportRow& r =
+          add("yield.ratio[mu_b=" + sig(mu_b, 6) + "]", "F_Y/(μ_b m g) at μ_b = " + sig(mu_b, 3),
+              "≈ 9.2e2 (Fig. 4)", kPaperYieldRatio, n);
+      const YieldPoint* p = nullptr;
+      for (const auto& q : points)
+        if (q.task == t) p = &q;
+      if (!p) {
+        r.verdict = not_computed();
+        continue;
+      }
+      const double scale = p->mu_b * p->g;
+      r.ours = describe(*p, scale, 4);
+      r.ours_value = p->F_Y / scale;
+      r.ours_lo = p->F_lo / scale;
+      r.ours_hi = p->F_hi / scale;
+      r.verdict = numeric_verdict(r.ours_value, r.ours_lo, r.ours_hi, kPaperYieldRatio, 5.0);
+      r.cost = compute_cost({t}, store_);
+    }
+
+    // Nearly constant over mu_b.
+    ReportRow& c = add("yield.ratio_constant", "F_Y/(μ_b m g) nearly constant over μ_b",
+                       "almost constant (Fig. 4)", kNoValue, n);
+    std::vector<const YieldPoint*> bracketed;
+    for (const auto& p : points)
+      if (std::isfinite(p.F_lo) && std::isfinite(p.F_hi)) bracketed.push_back(&p);
+    if (bracketed.size() < 2) {
+      c.verdict = tasks.size() < 2 ? "not computed (fig4_yield has fewer than two μ_b)"
+                                   : not_computed("fewer than two bracketed μ_b cached");
+    } else {
+      double common_lo = -INFINITY, common_hi = INFINITY, mid_lo = INFINITY, mid_hi = -INFINITY;
+      std::vector<const Task*> used;
+      for (const YieldPoint* p : bracketed) {
+        const double s = p->mu_b * p->g;
+        common_lo = std::max(common_lo, p->F_lo / s);
+        common_hi = std::min(common_hi, p->F_hi / s);
+        mid_lo = std::min(mid_lo, p->F_Y / s);
+        mid_hi = std::max(mid_hi, p->F_Y / s);
+        used.push_back(p->task);
+      }
+      c.ours = sig(mid_lo, 4) + " to " + sig(mid_hi, 4) +
+               " over μ_b = " + sig(bracketed.front()->mu_b) + " to " +
+               sig(bracketed.back()->mu_b) + " (" + std::to_string(bracketed.size()) +
+               " searches; midpoints vary by " + percent(mid_hi / mid_lo - 1.0).substr(1) + ")";
+      c.ours_value = 0.5 * (mid_lo + mid_hi);
+      c.ours_lo = mid_lo;
+      c.ours_hi = mid_hi;
+      c.verdict =
+          common_lo <= common_hi
+              ? "agrees (every bracket contains " + bracket_text(common_lo, common_hi, 3) + ")"
+              : "differs: no value lies in every bracket (midpoints vary by " +
+                    percent(mid_hi / mid_lo - 1.0).substr(1) + ")";
+      c.cost = compute_cost(used, store_);
+    }
+
+    // Independent of Delta: yield searches at several Delta and one mu_b.
+    ReportRow& d = add("yield.delta_independent", "F_Y nearly independent of Δ (yield searches)",
+                       "almost unchanged for Δ (Sec. 3.1, Fig. 2)", kNoValue, n);
+    std::map<double, std::vector<const Task*>> by_mu_b;  // yield tasks of every Delta
+    for (const auto& t : graph_.tasks())
+      if (t->stage->name() == "yield") by_mu_b[t->config.real("bottom.mu_b")].push_back(t.get());
+    bool several = false;
+    for (auto& [mu_b, ts] : by_mu_b) {
+      std::set<double> deltas;
+      for (const Task* t : ts) deltas.insert(t->config.real("scene.Delta"));
+      if (deltas.size() < 2) continue;
+      several = true;
+      std::vector<std::string> parts;
+      std::vector<const Task*> used;
+      double lo = -INFINITY, hi = INFINITY;
+      for (const Task* t : ts) {
+        auto p = yield_point(t);
+        if (!p || !std::isfinite(p->F_lo) || !std::isfinite(p->F_hi)) continue;
+        parts.push_back("Δ = " + sig(p->delta) + "d: " + bracket_text(p->F_lo, p->F_hi, 3));
+        lo = std::max(lo, p->F_lo);
+        hi = std::min(hi, p->F_hi);
+        used.push_back(t);
+      }
+      if (used.size() < 2) {
+        d.verdict = not_computed("fewer than two of its searches cached");
+        break;
+      }
+      d.ours = "μ_b = " + sig(mu_b) + ": " + join(parts, "; ");
+      d.verdict = lo <= hi ? "agrees (brackets overlap)" : "differs: brackets do not overlap";
+      d.cost = compute_cost(used, store_);
+      break;
+    }
+    if (!several) d.verdict = "not computed (the config's yield searches are all at one Δ)";
+  }
+
+  // ---- Figs. 2, A.1 and the lift ----
+  std::vector<SteadyPoint> steady_points(const std::vector<const Task*>& tasks,
+                                         std::size_t* cached) {
+    std::vector<SteadyPoint> out;
+    for (const Task* t : tasks) {
+      const io::ArtifactData* a = load(t);
+      if (!a) continue;
+      SteadyPoint p;
+      p.task = t;
+      p.n_intruder = static_cast<int>(t->config.integer("scene.N_intruder"));
+      p.delta = p.n_intruder > 1 ? t->config.real("scene.Delta") : 0.0;
+      p.phi = t->config.real("scene.phi");
+      p.force = a->scalar("F_drag");
+      p.stuck = a->has_attribute("state") && a->attribute("state") == "stuck";
+      p.v = p.stuck ? 0.0 : a->scalar("V");
+      p.v_error = p.stuck ? 0.0 : a->scalar("V_error");
+      if (a->has("lift")) p.lift = a->f64("lift");
+      if (a->has("lift_error")) p.lift_error = a->f64("lift_error");
+      out.push_back(std::move(p));
+    }
+    if (cached) *cached = out.size();
+    return out;
+  }
+
+  static std::map<SeriesKey, Series> group(const std::vector<SteadyPoint>& points) {
+    std::map<SeriesKey, Series> out;
+    for (const auto& p : points) out[{p.n_intruder, p.delta, p.phi}].emplace(p.force, p);
+    return out;
+  }
+
+  static std::vector<const Task*> tasks_of(const std::vector<const Series*>& series) {
+    std::vector<const Task*> out;
+    for (const Series* s : series)
+      for (const auto& [f, p] : *s) out.push_back(p.task);
+    return out;
+  }
+
+  void speed_rows() {
+    const int n = note(
+        "F–V orderings: the `steady` artifacts of the points of fig2_delta, fig2_phi and "
+        "figA1_three, grouped as Figs. 2 and A.1 group them (one series per N_intruder, Δ, φ). At "
+        "each force present in two series the speeds are compared with their standard errors: "
+        "the ordering holds when the difference exceeds 2σ (σ the two errors in quadrature), is "
+        "reversed below −2σ, and is within 2σ between; a stuck run counts as V = 0. V is the "
+        "MSER-truncated mean, which for runs flagged accelerating is a lower bound.");
+    std::vector<const Task*> delta_tasks = experiment("fig2_delta", "steady");
+    std::vector<const Task*> phi_tasks = experiment("fig2_phi", "steady");
+    std::vector<const Task*> three_tasks = experiment("figA1_three", "steady");
+    std::size_t delta_cached = 0, phi_cached = 0, three_cached = 0;
+    const std::vector<SteadyPoint> delta_points = steady_points(delta_tasks, &delta_cached);
+    const std::vector<SteadyPoint> phi_points = steady_points(phi_tasks, &phi_cached);
+    const std::vector<SteadyPoint> three_points = steady_points(three_tasks, &three_cached);
+    std::vector<SteadyPoint> two_points = delta_points;  // a task in both experiments once
+    for (const auto& p : phi_points)
+      if (std::none_of(delta_points.begin(), delta_points.end(),
+                       [&](const SteadyPoint& q) { return q.task == p.task; }))
+        two_points.push_back(p);
+    const auto delta_series = group(delta_points);
+    const auto two_series = group(two_points);
+    const double base_phi = config_.real("scene.phi");
+
+    // Delta independence of F_Y from the curves: stuck/moving per Delta.
+    {
+      ReportRow& r = add("fv.yield_bracket_delta",
+                         "F_Y nearly independent of Δ (stuck/moving along the F–V curves)",
+                         "almost unchanged for Δ (Sec. 3.1, Fig. 2)", kNoValue, n);
+      std::vector<std::string> parts;
+      std::vector<const Series*> used;
+      double lo = -INFINITY, hi = INFINITY;
+      for (const auto& [key, s] : delta_series) {
+        if (std::get<0>(key) != 2 || std::get<2>(key) != base_phi) continue;
+        double stuck_max = -INFINITY, moving_min = INFINITY;
+        for (const auto& [f, p] : s) {
+          if (p.stuck)
+            stuck_max = std::max(stuck_max, f);
+          else
+            moving_min = std::min(moving_min, f);
+        }
+        parts.push_back("Δ = " + sig(std::get<1>(key)) + "d: (" +
+                        (std::isfinite(stuck_max) ? sig(stuck_max, 4) : "—") + ", " +
+                        (std::isfinite(moving_min) ? sig(moving_min, 4) : "—") + "]");
+        lo = std::max(lo, stuck_max);
+        hi = std::min(hi, moving_min);
+        used.push_back(&s);
+      }
+      if (used.size() < 2) {
+        r.verdict = delta_tasks.empty() ? "not computed (no fig2_delta in the config)"
+                    : delta_cached < delta_tasks.size() ? not_computed("fewer than two Δ cached")
+                                                        : "not computed (fig2_delta has one Δ)";
+      } else {
+        r.ours = join(parts, "; ") + cached_count(delta_cached, delta_tasks.size());
+        r.verdict =
+            lo < hi ? "agrees (the brackets overlap)" : "differs: the brackets do not overlap";
+        r.cost = compute_cost(tasks_of(used), store_);
+      }
+    }
+
+    // V larger for smaller Delta at fixed F.
+    {
+      ReportRow& r = add("fv.order_delta", "V larger for smaller Δ at fixed F (Fig. 2)",
+                         "V higher as Δ decreases (Sec. 3.1)", kNoValue, n);
+      std::vector<const Series*> ordered;  // increasing Delta: decreasing V expected
+      std::vector<std::string> deltas;
+      for (const auto& [key, s] : delta_series)
+        if (std::get<0>(key) == 2 && std::get<2>(key) == base_phi) {
+          ordered.push_back(&s);
+          deltas.push_back(sig(std::get<1>(key)));
+        }
+      const OrderingResult o = ordering(ordered);
+      if (ordered.size() < 2 || o.forces() == 0) {
+        r.verdict = delta_tasks.empty() ? "not computed (no fig2_delta in the config)"
+                    : delta_cached < delta_tasks.size()
+                        ? not_computed("fewer than two Δ cached at one force")
+                        : "not computed (fig2_delta has one Δ)";
+      } else {
+        r.ours = "Δ = " + join(deltas, ", ") + "d: " + ordering_text(o) +
+                 cached_count(delta_cached, delta_tasks.size());
+        r.verdict = ordering_verdict(o);
+        r.cost = compute_cost(tasks_of(ordered), store_);
+      }
+    }
+
+    // V smaller for larger phi at fixed F (F_Y grows with phi).
+    {
+      ReportRow& r = add("fv.order_phi", "V smaller for larger φ at fixed F (Fig. 2)",
+                         "F_Y increases with φ, same velocity dependence (Sec. 3.1)", kNoValue, n);
+      std::set<double> phi_deltas;
+      for (const Task* t : phi_tasks) phi_deltas.insert(t->config.real("scene.Delta"));
+      OrderingResult all;
+      std::vector<const Series*> used;
+      std::vector<std::string> described;
+      for (double delta : phi_deltas) {
+        std::vector<const Series*> ordered;  // increasing phi: decreasing V expected
+        std::vector<std::string> phis;
+        for (const auto& [key, s] : two_series)
+          if (std::get<0>(key) == 2 && std::get<1>(key) == delta) {
+            ordered.push_back(&s);
+            phis.push_back(sig(std::get<2>(key)));
+          }
+        const OrderingResult o = ordering(ordered);
+        if (o.forces() == 0) continue;
+        all.holds.insert(all.holds.end(), o.holds.begin(), o.holds.end());
+        all.reversed.insert(all.reversed.end(), o.reversed.begin(), o.reversed.end());
+        all.within.insert(all.within.end(), o.within.begin(), o.within.end());
+        used.insert(used.end(), ordered.begin(), ordered.end());
+        described.push_back("Δ = " + sig(delta) + "d, φ = " + join(phis, ", ") + ": " +
+                            ordering_text(o));
+      }
+      if (all.forces() == 0) {
+        r.verdict = phi_tasks.empty() ? "not computed (no fig2_phi in the config)"
+                                      : not_computed("no force cached at two φ");
+      } else {
+        r.ours = join(described, "; ") +
+                 cached_count(delta_cached + phi_cached, delta_tasks.size() + phi_tasks.size());
+        r.verdict = ordering_verdict(all);
+        r.cost = compute_cost(tasks_of(used), store_);
+      }
+    }
+
+    // Two against three intruders.
+    {
+      ReportRow& r =
+          add("fv.three_vs_two", "three vs two intruders at fixed F (Fig. A.1)",
+              "F_Y almost unchanged; three faster, the more so the faster (App. B)", kNoValue, n);
+      OrderingResult all;
+      std::vector<std::string> diffs;
+      std::vector<const Task*> used;
+      double first_diff = kNoValue, last_diff = kNoValue;
+      for (const auto& [key3, s3] : group(three_points)) {
+        auto it2 = two_series.find({2, std::get<1>(key3), std::get<2>(key3)});
+        if (it2 == two_series.end()) continue;
+        for (const auto& [f, p3] : s3) {
+          auto p2 = it2->second.find(f);
+          if (p2 == it2->second.end()) continue;
+          const Order o = compare_speeds(p3, p2->second);
+          (o == Order::Holds      ? all.holds
+           : o == Order::Reversed ? all.reversed
+                                  : all.within)
+              .push_back(f);
+          const double diff = p3.v - p2->second.v;
+          if (std::isnan(first_diff)) first_diff = diff;
+          last_diff = diff;
+          diffs.push_back(signed_sig(diff, 2) + " ± " +
+                          sig(std::hypot(p3.v_error, p2->second.v_error), 1) +
+                          " (F = " + sig(f, 4) + ")");
+          used.push_back(p3.task);
+          used.push_back(p2->second.task);
+        }
+      }
+      if (all.forces() == 0) {
+        r.verdict = three_tasks.empty() ? "not computed (no figA1_three in the config)"
+                                        : not_computed("no force cached for both");
+      } else {
+        r.ours = "V3 − V2 = " + join(diffs, ", ");
+        if (diffs.size() > 1)
+          r.ours += std::string("; the difference ") +
+                    (last_diff > first_diff ? "grows" : "does not grow") + " with F";
+        r.ours += cached_count(three_cached, three_tasks.size());
+        r.verdict = !all.reversed.empty()
+                        ? "differs: three slower at F = " + force_list(all.reversed)
+                    : !all.holds.empty()
+                        ? "agrees (three faster beyond 2σ at " + std::to_string(all.holds.size()) +
+                              " of " + std::to_string(all.forces()) + " forces)"
+                        : "not resolved (within 2σ at every force)";
+        r.cost = compute_cost(used, store_);
+      }
+    }
+
+    // Lift of the moving pair.
+    {
+      const int ln = note(kLiftNote);
+      ReportRow& r = add("lift.moving", "lift sign, moving pair (steady runs)",
+                         "attractive (Sec. 4)", kNoValue, ln);
+      int attractive = 0, repulsive = 0, unresolved = 0;
+      std::vector<double> att_f, rep_f;
+      std::vector<const Task*> used;
+      for (const auto& p : two_points) {
+        if (p.stuck) continue;
+        used.push_back(p.task);
+        for (std::size_t j = 0; j < p.lift.size() && j < p.lift_error.size(); ++j) {
+          if (std::isnan(p.lift[j])) continue;
+          if (p.lift[j] > 2.0 * p.lift_error[j]) {
+            ++attractive;
+            att_f.push_back(p.force);
+          } else if (p.lift[j] < -2.0 * p.lift_error[j]) {
+            ++repulsive;
+            rep_f.push_back(p.force);
+          } else {
+            ++unresolved;
+          }
+        }
+      }
+      const int total = attractive + repulsive + unresolved;
+      if (total == 0) {
+        r.verdict = delta_tasks.empty() && phi_tasks.empty()
+                        ? "not computed (no fig2 experiments in the config)"
+                        : not_computed("no moving steady run cached");
+      } else {
+        auto range = [](std::vector<double> f) {
+          std::sort(f.begin(), f.end());
+          return f.front() == f.back() ? sig(f.front(), 4)
+                                       : sig(f.front(), 4) + " to " + sig(f.back(), 4);
+        };
+        r.ours = std::to_string(attractive) + " attractive" +
+                 (attractive ? " (F = " + range(att_f) + ")" : "") + ", " +
+                 std::to_string(repulsive) + " repulsive" +
+                 (repulsive ? " (F = " + range(rep_f) + ")" : "") + ", " +
+                 std::to_string(unresolved) + " within 2σ, of " + std::to_string(total) +
+                 " intruder runs";
+        r.verdict = repulsive > 0 ? "differs: repulsive in " + std::to_string(repulsive) + " of " +
+                                        std::to_string(total)
+                    : attractive > 0 ? "agrees"
+                                     : "not resolved (within 2σ everywhere)";
+        r.cost = compute_cost(used, store_);
+      }
+    }
+  }
+
+  // ---- Sec. 3.2, 4: the Airy fit ----
+  void fit_rows() {
+    const int n = note(
+        "Airy fit: the `fit` artifact of stress_fields (F_drag below yield). E = x1 and B1 = x21 "
+        "of X in units of F_drag/(πd), ± the standard error over the packings (`X_err`); the "
+        "paper's ∓1 are the two-term function it proposes in Sec. 4. \"Next\" is the largest "
+        "|x_i| besides E and B1. L2: relative L2 error of the fitted (35 terms) and of the "
+        "two-term stress field against the DEM field (σxx, σxy, σyy) over the square of half "
+        "side `region_half_size` around the pair, without a band `surface_band` at the "
+        "surfaces. The two-term field underestimates the simulation when the fitted |E|, |B1| "
+        "exceed F_drag/(πd).");
+    const std::vector<const Task*> tasks = experiment("stress_fields", "fit");
+    const Task* t = tasks.empty() ? nullptr : tasks.front();
+    const io::ArtifactData* a = t ? load(t) : nullptr;
+    ReportRow& e = add("fit.E", "E/(F_drag/πd)", "−1 (Sec. 4; dominant, Fig. 6)", -1.0, n);
+    ReportRow& b = add("fit.B1", "B1/(F_drag/πd)", "+1 (Sec. 4; dominant, Fig. 6)", 1.0, n);
+    ReportRow& dom = add("fit.dominant", "E and B1 dominate the spectrum",
+                         "only x1 = E and x21 = B1 large (Fig. 6)", kNoValue, n);
+    ReportRow& full = add("fit.l2_full", "L2 error, fitted Airy field",
+                          "\"well reproduced\" (Sec. 3.2, Fig. 7; no number)", kNoValue, n);
+    ReportRow& two = add("fit.l2_two_term", "two-term function against the simulation",
+                         "zeroth-order; magnitude underestimated (Sec. 4, Fig. 8)", kNoValue, n);
+    const int ln = note(kLiftNote);
+    ReportRow& lift = add("lift.stuck", "lift sign, pair below yield (stress_fields)",
+                          "attractive (Sec. 4, Fig. 9)", kNoValue, ln);
+    ReportRow* rows[] = {&e, &b, &dom, &full, &two, &lift};
+    if (!a) {
+      for (ReportRow* r : rows)
+        r->verdict = t ? not_computed() : "not computed (no stress_fields in the config)";
+      return;
+    }
+    const ComputeCost cost = compute_cost({t}, store_);
+    for (ReportRow* r : rows) r->cost = cost;
+    const double unit = t->config.real("drag.force") / std::numbers::pi;
+    const std::vector<double>& X = a->f64("X");
+    const std::vector<double>& X_err = a->f64("X_err");
+    const int iE = analysis::airy_index::E, iB1 = analysis::airy_index::B(1);
+    auto coefficient = [&](ReportRow& r, int i) {
+      r.ours_value = X[i] / unit;
+      const double err = X_err[i] / unit;
+      r.ours = plus_minus(r.ours_value, err, 3);
+      r.ours_lo = r.ours_value - 2.0 * err;
+      r.ours_hi = r.ours_value + 2.0 * err;
+      r.verdict = numeric_verdict(r.ours_value, r.ours_lo, r.ours_hi, r.paper_value, 0.0);
+    };
+    coefficient(e, iE);
+    coefficient(b, iB1);
+
+    int next = -1;
+    for (int i = 0; i < static_cast<int>(X.size()); ++i) {
+      if (i == iE || i == iB1) continue;
+      if (next < 0 || std::fabs(X[i]) > std::fabs(X[next])) next = i;
+    }
+    const double small = std::min(std::fabs(X[iE]), std::fabs(X[iB1]));
+    const double ratio = small / std::fabs(X[next]);
+    const bool beyond_errors =
+        small - 2.0 * std::max(X_err[iE], X_err[iB1]) > std::fabs(X[next]) + 2.0 * X_err[next];
+    dom.ours = std::string("next: ") + analysis::airy_index::name(next) + " = " +
+               plus_minus(X[next] / unit, X_err[next] / unit, 2) + "; min(|E|, |B1|) / |" +
+               analysis::airy_index::name(next) + "| = " + sig(ratio, 3);
+    dom.ours_value = ratio;
+    dom.verdict =
+        ratio > 1.0 ? (beyond_errors ? "agrees" : "agrees (not beyond 2σ)")
+                    : "differs: " + std::string(analysis::airy_index::name(next)) + " is as large";
+
+    const std::vector<double>& l2 = a->f64("l2/full");
+    const std::vector<double>& l2_two = a->f64("l2/two_term");
+    const std::string region = " (|x|, |y| ≤ " + sig(a->scalar("region_half_size")) + "d)";
+    full.ours =
+        "σxx " + fixed(l2[0], 2) + ", σxy " + fixed(l2[1], 2) + ", σyy " + fixed(l2[2], 2) + region;
+    full.verdict = "— (no number in the paper)";
+    two.ours = "L2 σxx " + fixed(l2_two[0], 2) + ", σxy " + fixed(l2_two[1], 2) + ", σyy " +
+               fixed(l2_two[2], 2) + "; fitted |E|, |B1| = " + sig(std::fabs(X[iE]) / unit, 2) +
+               ", " + sig(std::fabs(X[iB1]) / unit, 2) + " F_drag/(πd)";
+    const bool under = std::fabs(X[iE]) > unit && std::fabs(X[iB1]) > unit;
+    const bool over = std::fabs(X[iE]) < unit && std::fabs(X[iB1]) < unit;
+    two.verdict = under  ? "agrees (underestimates)"
+                  : over ? "differs: the two-term field overestimates"
+                         : "not resolved (E and B1 on opposite sides)";
+
+    const std::vector<double>& direct = a->f64("lift/direct");
+    const std::vector<double>& seeds = a->f64("lift/direct_seed");
+    const std::size_t n_seeds = seeds.size() / 2;
+    std::vector<std::string> sides;
+    int attractive = 0, repulsive = 0;
+    for (std::size_t j = 0; j < 2 && j < direct.size(); ++j) {
+      double var = 0.0;
+      for (std::size_t s = 0; s < n_seeds; ++s)
+        var += (seeds[s * 2 + j] - direct[j]) * (seeds[s * 2 + j] - direct[j]);
+      const double se = n_seeds > 1 ? std::sqrt(var / double(n_seeds - 1) / double(n_seeds)) : 0.0;
+      sides.push_back(std::string(j == 0 ? "lower " : "upper ") + signed_sig(direct[j], 2) +
+                      (se > 0 ? " ± " + sig(se, 1) : ""));
+      if (se > 0 && direct[j] > 2.0 * se) ++attractive;
+      if (se > 0 && direct[j] < -2.0 * se) ++repulsive;
+    }
+    lift.ours = join(sides, ", ") + " k_n d (" + std::to_string(n_seeds) + " seeds)";
+    lift.verdict = repulsive > 0     ? "differs: repulsive beyond 2σ"
+                   : attractive == 2 ? "agrees"
+                                     : "not resolved (|lift| < 2σ)";
+  }
+
+  const io::Config& config_;
+  ArtifactStore& store_;
+  TaskGraph graph_;
+  Report report_;
+  std::deque<ReportRow> rows_;
+  std::map<std::string, std::optional<io::ArtifactData>> loaded_;
+};
+
+// ---- compute cost --------------------------------------------------------------
+
+class CostWalker {
+ public:
+  explicit CostWalker(ArtifactStore& store) : store_(store) {}
+
+  void visit(const Task* t) {
+    if (!seen_.insert(t->stage->name() + "/" + t->key).second) return;
+    for (const auto& [name, up] : t->inputs) visit(up);
+    if (const auto* search = dynamic_cast<const SearchStage*>(t->stage)) {
+      for (const Task* probe : replay(*search, *t)) visit(probe);
+      return;  // its sidecar time already includes the probes it ran
+    }
+    if (auto prov = store_.provenance(t->stage->name(), t->key)) {
+      cost_.wall_seconds += prov->wall_seconds;
+      cost_.threads.insert(prov->threads);
+      ++cost_.tasks;
+    } else if (std::filesystem::exists(store_.path_for(t->stage->name(), t->key))) {
+      ++cost_.unrecorded;
+    }
+  }
+
+  const ComputeCost& cost() const { return cost_; }
+
+ private:
+  // The probes of a search, found as the runner finds them: ask next_probe
+  // with the probes so far, as long as each asked-for probe is cached.
+  std::vector<const Task*> replay(const SearchStage& search, const Task& t) {
+    std::vector<const Task*> out;
+    const Stage* probe_stage = find_stage(search.probe_stage());
+    if (!probe_stage) return out;
+    std::map<std::string, const io::ArtifactData*> inputs;
+    for (const auto& [name, up] : t.inputs) {
+      const io::ArtifactData* d = load(up->stage->name(), up->key);
+      if (!d) return out;
+      inputs[name] = d;
+    }
+    NullProgress progress;
+    StageContext ctx(search, t.config, inputs, progress, 1);
+    ctx.set_input_names(t.input_order);
+    std::vector<Probe> probes;
+    while (auto next = search.next_probe(ctx)) {
+      const Task& probe = probe_graph_.add(*probe_stage, t.config.with(*next, t.label + " probe"));
+      const io::ArtifactData* d = load(probe_stage->name(), probe.key);
+      if (!d) break;
+      out.push_back(&probe);
+      probes.push_back(Probe{*next, probe.key, d});
+      ctx.set_probes(probes);
+    }
+    return out;
+  }
+
+  const io::ArtifactData* load(const std::string& stage, const std::string& key) {
+    auto [it, fresh] = data_.try_emplace(stage + "/" + key);
+    if (fresh) it->second = store_.load(stage, key);
+    return it->second ? &*it->second : nullptr;
+  }
+
+  ArtifactStore& store_;
+  TaskGraph probe_graph_;
+  std::set<std::string> seen_;
+  std::map<std::string, std::optional<io::ArtifactData>> data_;
+  ComputeCost cost_;
+};
+
+// ---- output ----------------------------------------------------------------------
+
+std::string markdown_cell(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '|')
+      out += "\\|";
+    else if (c == '\n')
+      out += ' ';
+    else
+      out += c;
+  }
+  return out;
+}
+
+std::string threads_text(const std::set<int>& threads) {
+  std::vector<std::string> parts;
+  for (int t : threads) parts.push_back(std::to_string(t));
+  return join(parts, ", ");
+}
+
+std::string cost_text(const ReportRow& r) {
+  const ComputeCost& c = r.cost;
+  if (c.on_the_spot) return "on the spot, " + sig(c.wall_seconds, 2) + " s";
+  if (c.tasks == 0 && c.unrecorded == 0) return "—";
+  const double s = c.wall_seconds;
+  std::string out = s >= 120.0 ? fixed(s / 60.0, 1) + " min" : sig(s, 3) + " s";
+  out += ", " + std::to_string(c.tasks) + (c.tasks == 1 ? " task" : " tasks");
+  if (!c.threads.empty())
+    out += ", " + threads_text(c.threads) +
+           (c.threads.size() == 1 && *c.threads.begin() == 1 ? " thread" : " threads");
+  if (c.unrecorded > 0) out += " (+" + std::to_string(c.unrecorded) + " without a sidecar)";
+  return out;
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string csv_number(double v) {
+  if (std::isnan(v)) return "";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  // Shortest text that parses back to the same double.
+  for (int digits = 1; digits <= 17; ++digits) {
+    char trial[64];
+    std::snprintf(trial, sizeof trial, "%.*g", digits, v);
+    if (std::strtod(trial, nullptr) == v) return trial;
+  }
+  return buf;
+}
+
+}  // namespace
+
+ComputeCost compute_cost(const std::vector<const Task*>& roots, ArtifactStore& store) {
+  CostWalker walker(store);
+  for (const Task* t : roots) walker.visit(t);
+  return walker.cost();
+}
+
+std::string profile_of(const std::string& config_path) {
+  const std::string file = std::filesystem::path(config_path).filename().string();
+  if (file == "paper.yaml") return "full";
+  if (file == "quick.yaml") return "quick";
+  if (file == "ci.yaml") return "ci";
+  return "";
+}
+
+Report make_report(const io::Config& config, const std::string& config_path, ArtifactStore& store) {
+  return ReportBuilder(config, config_path, store).build();
+}
+
+std::string report_markdown(const Report& report) {
+  std::ostringstream out;
+  out << "**" << (report.profile.empty() ? "Config" : "Profile " + report.profile) << "** ("
+      << report.config_path << "): read from the cached artifacts by `granudrag report`";
+  if (!report.profile.empty()) out << " (`make report PROFILE=" << report.profile << "`)";
+  out << "; generated, not typed: regenerate rather than edit.\n\n";
+  out << "| quantity | paper | ours | verdict | compute |\n";
+  out << "|---|---|---|---|---|\n";
+  for (const auto& r : report.rows) {
+    std::string q = r.quantity;
+    if (r.note > 0) q += " [" + std::to_string(r.note) + "]";
+    out << "| " << markdown_cell(q) << " | " << markdown_cell(r.paper) << " | "
+        << markdown_cell(r.ours) << " | " << markdown_cell(r.verdict) << " | "
+        << markdown_cell(cost_text(r)) << " |\n";
+  }
+  out << "\n";
+  for (std::size_t i = 0; i < report.notes.size(); ++i)
+    out << "[" << i + 1 << "] " << report.notes[i] << "\n\n";
+  out << "Compute: the sum of `wall_seconds` in the provenance sidecars over the row's tasks "
+         "and every task upstream of them, each once, with the thread counts recorded there "
+         "(a yield search counts its probes, replayed from the cache, instead of its own "
+         "time, which includes theirs).\n";
+  return out.str();
+}
+
+std::string report_csv(const Report& report) {
+  std::ostringstream out;
+  out << "id,quantity,paper,paper_value,ours,ours_value,ours_lo,ours_hi,verdict,wall_s,threads,"
+         "tasks,computed_on_the_spot\n";
+  for (const auto& r : report.rows) {
+    const bool costed = r.cost.on_the_spot || r.cost.tasks > 0;
+    std::vector<std::string> threads;
+    for (int t : r.cost.threads) threads.push_back(std::to_string(t));
+    out << csv_field(r.id) << "," << csv_field(r.quantity) << "," << csv_field(r.paper) << ","
+        << csv_number(r.paper_value) << "," << csv_field(r.ours) << "," << csv_number(r.ours_value)
+        << "," << csv_number(r.ours_lo) << "," << csv_number(r.ours_hi) << ","
+        << csv_field(r.verdict) << "," << (costed ? csv_number(r.cost.wall_seconds) : "") << ","
+        << join(threads, ";") << "," << r.cost.tasks << "," << (r.cost.on_the_spot ? 1 : 0) << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace granudrag::pipeline

@@ -1,0 +1,363 @@
+// The reproduction report (pipeline/report.h) on artifacts made by hand in a
+// temporary cache: each number is read back with its uncertainty, compute
+// time is summed over upstream tasks with a shared upstream counted once and
+// a search counted through its probes, a missing artifact gives "not
+// computed", and the command writes both files and exits like the others.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <fstream>
+#include <functional>
+#include <numbers>
+
+#include "pipeline/report.h"
+#include "test_support.h"
+
+namespace granudrag::pipeline {
+namespace {
+
+using granudrag::testing::TempDir;
+
+class QuietProgress final : public TaskProgress {
+ public:
+  void update(double, double, const std::string&) override {}
+  void note(const std::string&) override {}
+};
+
+// Saves `data` as the artifact of `t` with a sidecar recording `wall_s`
+// seconds on `threads` threads.
+void save(ArtifactStore& store, const Task& t, io::ArtifactData data, double wall_s,
+          int threads = 1) {
+  Provenance p;
+  p.wall_seconds = wall_s;
+  p.threads = threads;
+  p.host = "test";
+  store.save(t.manifest, t.label, std::move(data), p);
+}
+
+io::ArtifactData scalar_artifact(double v) {
+  io::ArtifactData d;
+  d.put_scalar("value", v, "1", "a number");
+  return d;
+}
+
+// A steady artifact as the steady stage writes it (the fields the report reads).
+io::ArtifactData steady_artifact(double force, double v, double v_error, const std::string& state,
+                                 std::vector<double> lift = {0.0, 0.0},
+                                 std::vector<double> lift_error = {1.0, 1.0}) {
+  io::ArtifactData d;
+  d.put_scalar("F_drag", force, "k_n d", "drag force");
+  d.put_scalar("V", v, "d/sqrt(m/k_n)", "speed");
+  d.put_scalar("V_error", v_error, "d/sqrt(m/k_n)", "its error");
+  d.put("lift", lift, "k_n d", "lift");
+  d.put("lift_error", lift_error, "k_n d", "its error");
+  d.set_attribute("state", state);
+  return d;
+}
+
+const ReportRow& row(const Report& r, const std::string& id) {
+  for (const auto& x : r.rows)
+    if (x.id == id) return x;
+  ADD_FAILURE() << "no row " << id;
+  static const ReportRow none;
+  return none;
+}
+
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
+// The task of `stage` in `g` whose configuration satisfies `pick`.
+const Task* find_task(const TaskGraph& g, const std::string& stage,
+                      const std::function<bool(const io::Config&)>& pick) {
+  const Task* found = nullptr;
+  for (const auto& t : g.tasks())
+    if (t->stage->name() == stage && pick(t->config)) {
+      EXPECT_EQ(found, nullptr) << "two " << stage << " tasks match";
+      found = t.get();
+    }
+  EXPECT_NE(found, nullptr) << "no " << stage << " task matches";
+  return found;
+}
+
+TEST(ReportCost, SharedUpstreamIsCountedOnce) {
+  testing::CountingStage a("rep_a", {}, {"scene.phi"});
+  testing::CountingStage b("rep_b", {"rep_a"}, {"scene.phi"});
+  testing::CountingStage c("rep_c", {"rep_a"}, {"scene.D"});
+  TaskGraph g([&](const std::string& n) -> const Stage* {
+    return n == "rep_a" ? &a : n == "rep_b" ? &b : n == "rep_c" ? &c : nullptr;
+  });
+  const io::Config cfg = testing::ci_config();
+  const Task& tb = g.add(b, cfg);
+  const Task& tc = g.add(c, cfg);
+  ASSERT_EQ(g.tasks().size(), 3u);  // rep_a is one task, upstream of both
+  TempDir dir;
+  ArtifactStore store(dir.path);
+  save(store, *tb.inputs.at("rep_a"), scalar_artifact(1), 1.5, 1);
+  save(store, tb, scalar_artifact(2), 2.25, 4);
+  save(store, tc, scalar_artifact(3), 4.0, 1);
+
+  const ComputeCost both = compute_cost({&tb, &tc}, store);
+  EXPECT_DOUBLE_EQ(both.wall_seconds, 1.5 + 2.25 + 4.0);
+  EXPECT_EQ(both.tasks, 3);
+  EXPECT_EQ(both.threads, (std::set<int>{1, 4}));
+  EXPECT_EQ(both.unrecorded, 0);
+
+  const ComputeCost one = compute_cost({&tc}, store);
+  EXPECT_DOUBLE_EQ(one.wall_seconds, 1.5 + 4.0);
+  EXPECT_EQ(one.tasks, 2);
+
+  // An artifact without its sidecar is counted as unrecorded, not as zero.
+  std::filesystem::remove(
+      store.path_for("rep_a", tb.inputs.at("rep_a")->key).replace_extension(".run.json"));
+  const ComputeCost gap = compute_cost({&tb, &tc}, store);
+  EXPECT_DOUBLE_EQ(gap.wall_seconds, 2.25 + 4.0);
+  EXPECT_EQ(gap.unrecorded, 1);
+}
+
+// The ci profile's graph with a few of its artifacts made by hand.
+class ReportOnHandMadeCache : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    graph = TaskGraph::build(config, {});
+    size = &graph.add(*find_stage("size"), config);
+    yield = find_task(graph, "yield", [](const io::Config&) { return true; });
+    auto two_intruders_at = [](double phi, double force) {
+      return [=](const io::Config& c) {
+        return c.integer("scene.N_intruder") == 2 && c.real("scene.Delta") == 20.0 &&
+               c.real("scene.phi") == phi && c.real("drag.force") == force;
+      };
+    };
+    two_at_005 = find_task(graph, "steady", two_intruders_at(0.80, 0.05));
+    phi_082 = find_task(graph, "steady", two_intruders_at(0.82, 0.05));
+    three_at_005 = find_task(graph, "steady", [](const io::Config& c) {
+      return c.integer("scene.N_intruder") == 3 && c.real("drag.force") == 0.05;
+    });
+    ASSERT_TRUE(size && yield && two_at_005 && phi_082 && three_at_005);
+
+    io::ArtifactData s;
+    s.put_scalar("L", 62.657769, "d", "");
+    s.put_scalar("Lx", 62.0, "d", "");
+    s.put_scalar("Ly", 94.98377, "d", "");
+    s.put_scalar_int("N_wall", 124, "1", "");
+    s.put_scalar_int("N_mobile", 3876, "1", "");
+    s.put_scalar_int("n_small", 1938, "1", "");
+    s.put_scalar_int("n_large", 1938, "1", "");
+    save(store, *size, std::move(s), kSizeWall);
+  }
+
+  // The yield search's upstream and its probes, replayed as the runner
+  // replays it: stuck below 0.0195, moving above. Returns the compute time
+  // the report must find (every distinct task once, the search itself not).
+  double make_yield_search() {
+    const Task* eq = yield->inputs.at("equilibrate");
+    const Task* pack = eq->inputs.at("pack");
+    EXPECT_EQ(eq->inputs.at("size"), size);  // shared with the size rows
+    save(store, *pack, scalar_artifact(0), kPackWall);
+    save(store, *eq, scalar_artifact(0), kEquilibrateWall);
+    double expected = kSizeWall + kPackWall + kEquilibrateWall;
+
+    const auto& search = dynamic_cast<const SearchStage&>(*yield->stage);
+    io::ArtifactData eq_data = scalar_artifact(0);
+    QuietProgress progress;
+    StageContext ctx(search, yield->config, {{"equilibrate", &eq_data}}, progress, 1);
+    TaskGraph probes;
+    std::deque<io::ArtifactData> data;
+    std::vector<Probe> done;
+    std::vector<double> forces;
+    double drag_wall = 8.0;
+    while (auto next = search.next_probe(ctx)) {
+      const double f = std::get<double>(next->at("drag.force"));
+      const Task& steady = probes.add(*find_stage("steady"), yield->config.with(*next, "probe"));
+      const Task* drag = steady.inputs.at("drag");
+      EXPECT_EQ(drag->inputs.at("equilibrate")->key, eq->key);  // shared upstream
+      save(store, *drag, scalar_artifact(f), drag_wall);
+      data.push_back(
+          steady_artifact(f, f < 0.0195 ? 0.0 : 0.005, 0.0001, f < 0.0195 ? "stuck" : "moving"));
+      save(store, steady, data.back(), 0.125);
+      expected += drag_wall + 0.125;
+      drag_wall *= 2;
+      forces.push_back(f);
+      done.push_back(Probe{*next, steady.key, &data.back()});
+      ctx.set_probes(done);
+    }
+    EXPECT_GE(forces.size(), 2u);
+
+    io::ArtifactData y;
+    y.put("probe_force", forces, "k_n d", "");
+    y.put_scalar_int("probes_creeping_on_max_time", 0, "1", "");
+    y.set_attribute("status", "done");
+    y.put_scalar("F_lo", 0.019, "k_n d", "");
+    y.put_scalar("F_hi", 0.021, "k_n d", "");
+    y.put_scalar("F_Y", 0.020, "k_n d", "");
+    y.put_scalar("F_Y_over_mu_b_m_g", 1000.0, "1", "");
+    // The search's own time includes its probes': never added.
+    save(store, *yield, std::move(y), 1.0e6);
+    return expected;
+  }
+
+  static constexpr double kSizeWall = 0.5, kPackWall = 1.0, kEquilibrateWall = 2.0;
+  io::Config config = testing::ci_config();
+  TempDir dir;
+  ArtifactStore store{dir.path};
+  TaskGraph graph;
+  const Task *size = nullptr, *yield = nullptr, *two_at_005 = nullptr, *phi_082 = nullptr,
+             *three_at_005 = nullptr;
+};
+
+TEST_F(ReportOnHandMadeCache, SizeRowsReadTheSizeArtifact) {
+  const Report r = make_report(config, "configs/ci.yaml", store);
+  EXPECT_EQ(r.profile, "ci");
+  EXPECT_DOUBLE_EQ(row(r, "size.L").ours_value, 62.657769);
+  EXPECT_EQ(row(r, "size.L").verdict, "agrees");
+  EXPECT_EQ(row(r, "size.Lx").verdict, "agrees");
+  EXPECT_TRUE(contains(row(r, "size.Ly").verdict, "differs by +0.025%"))
+      << row(r, "size.Ly").verdict;
+  EXPECT_EQ(row(r, "size.N_wall").verdict, "agrees");
+  EXPECT_EQ(row(r, "size.N_mobile").ours, "3876 (1938 small + 1938 large)");
+  EXPECT_DOUBLE_EQ(row(r, "size.L").cost.wall_seconds, kSizeWall);
+  EXPECT_EQ(row(r, "size.L").cost.tasks, 1);
+}
+
+TEST_F(ReportOnHandMadeCache, YieldForceWithItsBracketAndItsProbesCost) {
+  const double expected_wall = make_yield_search();
+  const Report r = make_report(config, "configs/ci.yaml", store);
+  const ReportRow& fy = row(r, "yield.F_Y");
+  EXPECT_DOUBLE_EQ(fy.ours_value, 0.020);
+  EXPECT_DOUBLE_EQ(fy.ours_lo, 0.019);
+  EXPECT_DOUBLE_EQ(fy.ours_hi, 0.021);
+  EXPECT_TRUE(contains(fy.ours, "0.02 [0.019, 0.021]")) << fy.ours;
+  // 1.8e-2 (+-0.05e-2 for its printed digits) lies below the bracket.
+  EXPECT_EQ(fy.verdict, "differs by +11%");
+  EXPECT_DOUBLE_EQ(fy.cost.wall_seconds, expected_wall);
+
+  const ReportRow& ratio = row(r, "yield.ratio[mu_b=0.2]");
+  EXPECT_NEAR(ratio.ours_value, 1000.0, 1e-9);
+  EXPECT_NEAR(ratio.ours_lo, 950.0, 1e-9);
+  EXPECT_NEAR(ratio.ours_hi, 1050.0, 1e-9);
+  EXPECT_EQ(ratio.verdict, "differs by +8.7%");
+  EXPECT_TRUE(contains(row(r, "yield.ratio_constant").verdict, "fewer than two μ_b"));
+  EXPECT_TRUE(contains(row(r, "yield.delta_independent").verdict, "not computed"));
+
+  // The CSV carries the same numbers.
+  const std::string csv = report_csv(r);
+  EXPECT_TRUE(contains(csv, ",0.02,0.019,0.021,differs by +11%,")) << csv;
+}
+
+TEST_F(ReportOnHandMadeCache, MissingArtifactsAreNotComputed) {
+  const Report r = make_report(config, "configs/ci.yaml", store);
+  for (const char* id : {"yield.F_Y", "fit.E", "fit.B1", "fit.dominant", "lift.stuck",
+                         "fv.three_vs_two", "fv.order_phi"})
+    EXPECT_EQ(row(r, id).verdict.rfind("not computed", 0), 0u) << id << ": " << row(r, id).verdict;
+  EXPECT_EQ(row(r, "fit.E").verdict, "not computed (run make paper PROFILE=ci)");
+  EXPECT_EQ(row(r, "fit.E").cost.tasks, 0);
+  // ci's fig2_delta has one Delta: the ordering cannot be computed from it.
+  EXPECT_EQ(row(r, "fv.order_delta").verdict,
+            "not computed (fewer than two Δ cached at one force; "
+            "run make paper PROFILE=ci)");
+  // Another config names the command instead of a profile.
+  const Report other = make_report(config, "/tmp/mine.yaml", store);
+  EXPECT_EQ(row(other, "fit.E").verdict, "not computed (run granudrag run /tmp/mine.yaml)");
+}
+
+TEST_F(ReportOnHandMadeCache, SpeedOrderingsUseTheMeansAndTheirErrors) {
+  save(store, *two_at_005,
+       steady_artifact(0.05, 0.030, 0.001, "moving", {3e-3, -1e-4}, {1e-3, 1e-3}), 3.0);
+  save(store, *three_at_005, steady_artifact(0.05, 0.036, 0.001, "moving"), 5.0);
+  save(store, *phi_082, steady_artifact(0.05, 0.020, 0.001, "moving"), 7.0);
+  const Report r = make_report(config, "configs/ci.yaml", store);
+
+  const ReportRow& three = row(r, "fv.three_vs_two");
+  EXPECT_TRUE(contains(three.ours, "V3 − V2 = +0.006 ± 0.001 (F = 0.05)")) << three.ours;
+  EXPECT_EQ(three.verdict, "agrees (three faster beyond 2σ at 1 of 1 forces)");
+  // Both runs and their one shared upstream with a sidecar (the size task).
+  EXPECT_DOUBLE_EQ(three.cost.wall_seconds, 3.0 + 5.0 + kSizeWall);
+  EXPECT_EQ(three.cost.tasks, 3);
+
+  const ReportRow& phi = row(r, "fv.order_phi");
+  EXPECT_TRUE(contains(phi.ours, "φ = 0.8, 0.82: holds at F = 0.05")) << phi.ours;
+  EXPECT_EQ(phi.verdict, "agrees (beyond 2σ at 1 of 1 forces)");
+
+  // Lift: one intruder beyond 2 se attractive, the other within errors.
+  const ReportRow& lift = row(r, "lift.moving");
+  EXPECT_TRUE(contains(lift.ours, "1 attractive (F = 0.05), 0 repulsive")) << lift.ours;
+  EXPECT_EQ(lift.verdict, "agrees");
+
+  // A reversal within errors is not a verdict either way.
+  save(store, *three_at_005, steady_artifact(0.05, 0.029, 0.001, "moving"), 5.0);
+  const Report again = make_report(config, "configs/ci.yaml", store);
+  EXPECT_EQ(row(again, "fv.three_vs_two").verdict, "not resolved (within 2σ at every force)");
+
+  const std::string md = report_markdown(r);
+  EXPECT_TRUE(contains(md, "| quantity | paper | ours | verdict | compute |")) << md;
+  EXPECT_TRUE(contains(md, "| three vs two intruders at fixed F (Fig. A.1) [")) << md;
+  EXPECT_TRUE(contains(md, "8.5 s, 3 tasks, 1 thread |")) << md;
+}
+
+TEST(Report, RestitutionIsComputedOnTheSpot) {
+  TempDir dir;
+  ArtifactStore store(dir.path);
+  const Report r = make_report(testing::ci_config(), "configs/ci.yaml", store);
+  const ReportRow& e = row(r, "contact.e_n");
+  EXPECT_TRUE(e.cost.on_the_spot);
+  EXPECT_EQ(e.verdict, "agrees");
+  // exp(-pi) = 0.0432; at dt = t_c/50 the onset-phase mean is within ~1%.
+  EXPECT_NEAR(e.ours_value, std::exp(-std::numbers::pi), 0.015 * std::exp(-std::numbers::pi));
+  EXPECT_LT(e.ours_lo, e.ours_value);
+  EXPECT_GT(e.ours_hi, e.ours_value);
+  EXPECT_TRUE(contains(e.ours, "computed on the spot")) << e.ours;
+}
+
+// The command as a user runs it.
+struct Result {
+  int code;
+  std::string output;
+};
+
+Result granudrag(const std::string& args) {
+  std::string cmd = std::string(GRANUDRAG_BINARY_DIR) + "/granudrag " + args + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = ::pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+TEST(ReportCli, WritesBothFilesFromAnEmptyCache) {
+  TempDir dir;
+  const std::string ci = std::string(GRANUDRAG_SOURCE_DIR) + "/configs/ci.yaml";
+  const Result r = granudrag("report " + ci + " --cache " + (dir.path / "cache").string() +
+                             " --out " + (dir.path / "out").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string md = testing::slurp(dir.path / "out" / "reproduction.md");
+  const std::string csv = testing::slurp(dir.path / "out" / "reproduction.csv");
+  EXPECT_TRUE(contains(md, "not computed (run make paper PROFILE=ci)")) << md;
+  EXPECT_TRUE(contains(md, "computed on the spot")) << md;
+  EXPECT_EQ(csv.rfind("id,quantity,paper,paper_value,ours,", 0), 0u) << csv;
+  // One CSV line per table row.
+  std::size_t table_rows = 0, csv_lines = 0;
+  for (std::size_t i = md.find("\n| "); i != std::string::npos; i = md.find("\n| ", i + 1))
+    ++table_rows;
+  for (char c : csv) csv_lines += c == '\n';
+  EXPECT_EQ(csv_lines, table_rows);                                    // each with its header
+  EXPECT_FALSE(std::filesystem::exists(dir.path / "cache" / "size"));  // nothing computed
+}
+
+TEST(ReportCli, UsageAndConfigErrorsExitTwo) {
+  TempDir dir;
+  EXPECT_EQ(granudrag("report").code, 2);
+  EXPECT_EQ(granudrag("report " + (dir.path / "missing.yaml").string()).code, 2);
+  const std::string bad = (dir.path / "bad.yaml").string();
+  std::ofstream(bad) << "extends: " << GRANUDRAG_SOURCE_DIR << "/configs/paper.yaml\n"
+                     << "scene:\n  phi: 0.95\n";
+  const Result r = granudrag("report " + bad + " --out " + (dir.path / "out").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path / "out" / "reproduction.md"));
+}
+
+}  // namespace
+}  // namespace granudrag::pipeline
