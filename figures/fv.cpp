@@ -10,8 +10,7 @@ namespace granudrag::figures {
 using namespace render;
 
 FvData collect_fv(const pipeline::StageContext& ctx, const std::vector<SweepPoint>& inputs,
-                  const FvDefaults& defaults,
-                  const std::function<Marker(int, int)>& style) {
+                  const FvDefaults& defaults, const std::function<Marker(int, int)>& style) {
   struct Key {
     int order;  // 0: two intruders, 1: three, 2: one
     double phi, delta;
@@ -31,8 +30,10 @@ FvData collect_fv(const pipeline::StageContext& ctx, const std::vector<SweepPoin
     pt.v = s.scalar("V");
     pt.v_error = s.scalar("V_error");
     pt.state = state_code(s);
-    Key k{pt.n_intruder == 2 ? 0 : pt.n_intruder == 3 ? 1 : 2, pt.phi,
-          pt.n_intruder > 1 ? pt.delta : 0.0};
+    Key k{pt.n_intruder == 2   ? 0
+          : pt.n_intruder == 3 ? 1
+                               : 2,
+          pt.phi, pt.n_intruder > 1 ? pt.delta : 0.0};
     if (!seen.emplace(std::make_tuple(k, pt.force), true).second) continue;
     groups[k].push_back(pt);
   }
@@ -83,7 +84,9 @@ double restitution(double k, double eta, double m_eff) {
   return std::exp(-M_PI * gamma / std::sqrt(w0sq - gamma * gamma));
 }
 
-double DragLaw::mass() const { return mean_mass ? 0.5 * (1.0 + size_ratio * size_ratio) : 1.0; }
+double DragLaw::mass() const {
+  return mean_mass ? 0.5 * (1.0 + size_ratio * size_ratio) : 1.0;
+}
 
 double DragLaw::coefficient() const {
   const double m = mass();
@@ -118,15 +121,17 @@ double nice_ceiling(double v) {
 }  // namespace
 
 PlotFrame draw_fv(Canvas& canvas, const Rect& area, const FvData& data,
-             const std::optional<FvCurve>& curve, bool log_axes) {
+                  const std::optional<FvCurve>& curve, bool log_axes) {
   double f_max = 0.0, f_min = INFINITY, v_max = 0.0, v_min_pos = INFINITY;
   for (const auto& p : data.points) {
     f_max = std::max(f_max, p.force);
     f_min = std::min(f_min, p.force);
     if (p.state != 0) {
       v_max = std::max(v_max, p.v + p.v_error);
-      if (p.v - p.v_error > 0) v_min_pos = std::min(v_min_pos, p.v - p.v_error);
-      else if (p.v > 0) v_min_pos = std::min(v_min_pos, p.v);
+      if (p.v - p.v_error > 0)
+        v_min_pos = std::min(v_min_pos, p.v - p.v_error);
+      else if (p.v > 0)
+        v_min_pos = std::min(v_min_pos, p.v);
     }
   }
   if (curve)
@@ -168,6 +173,23 @@ PlotFrame draw_fv(Canvas& canvas, const Rect& area, const FvData& data,
     p.line(zx, zy, Stroke(colors::light_gray, 0.4));
   }
 
+  // Stuck points of several series at one force would hide each other at
+  // V* = 0: they are spread horizontally, in series order, by 1.2% of the
+  // axis (a factor 1.02 on log axes). The table keeps the true forces.
+  std::map<double, std::vector<int>> stuck_at;  // force -> series stuck there
+  for (const auto& pt : data.points)
+    if (pt.state == 0 || (log_axes && !(pt.v > 0))) {
+      auto& v = stuck_at[pt.force];
+      if (std::find(v.begin(), v.end(), pt.series) == v.end()) v.push_back(pt.series);
+    }
+  for (auto& [f, v] : stuck_at) std::sort(v.begin(), v.end());
+  auto dodged = [&](double force, int series) {
+    const auto& v = stuck_at[force];
+    const auto k = std::find(v.begin(), v.end(), series) - v.begin();
+    const double shift = double(k) - 0.5 * double(v.size() - 1);
+    return log_axes ? force * std::pow(1.02, shift) : force + shift * 0.012 * (x_hi - x_lo);
+  };
+
   bool any_stuck = false;
   for (std::size_t s = 0; s < data.series.size(); ++s) {
     const Marker& m = data.series[s].marker;
@@ -175,7 +197,7 @@ PlotFrame draw_fv(Canvas& canvas, const Rect& area, const FvData& data,
     for (const auto& pt : data.points) {
       if (pt.series != int(s)) continue;
       if (pt.state == 0 || (log_axes && !(pt.v > 0))) {
-        sx.push_back(pt.force);
+        sx.push_back(dodged(pt.force, pt.series));
         sy.push_back(log_axes ? y_lo : 0.0);
         any_stuck = any_stuck || pt.state == 0;
         continue;
