@@ -1026,7 +1026,7 @@ std::string threads_text(const std::set<int>& threads) {
 
 std::string cost_text(const ReportRow& r) {
   const ComputeCost& c = r.cost;
-  if (c.on_the_spot) return "on the spot, " + sig(c.wall_seconds, 2) + " s";
+  if (c.on_the_spot) return "on the spot (under 1 s)";
   if (c.tasks == 0 && c.unrecorded == 0) return "—";
   const double s = c.wall_seconds;
   std::string out = s >= 120.0 ? fixed(s / 60.0, 1) + " min" : sig(s, 3) + " s";
