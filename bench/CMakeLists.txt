@@ -1,3 +1,6 @@
 # Benchmarks (make bench): every bench_* binary is run by scripts/bench.sh.
 add_executable(bench_dem bench_dem.cpp)
 target_link_libraries(bench_dem PRIVATE granudrag_dem)
+# Error against run time for each numerical knob (docs/accuracy.md).
+add_executable(bench_accuracy bench_accuracy.cpp)
+target_link_libraries(bench_accuracy PRIVATE granudrag_pipeline granudrag_render)
