@@ -30,6 +30,9 @@ FvData collect_fv(const pipeline::StageContext& ctx, const std::vector<SweepPoin
     pt.v = s.scalar("V");
     pt.v_error = s.scalar("V_error");
     pt.state = state_code(s);
+    pt.steady = s.has_attribute("quality") && s.attribute("quality") == "steady";
+    pt.reached_max_time =
+        s.has_attribute("stop_reason") && s.attribute("stop_reason") == "max_time";
     Key k{pt.n_intruder == 2   ? 0
           : pt.n_intruder == 3 ? 1
                                : 2,
@@ -72,9 +75,12 @@ Table fv_table(const FvData& data) {
   t.add("state", "1", "0 stuck, 1 creeping, 2 moving");
   t.add("stuck", "1", "1 if stuck (drawn filled at V* = 0)");
   t.add("V_plotted", "d/sqrt(m/k_n)", "V* as drawn (0 for stuck runs)");
+  t.add("steady", "1", "1 if the steady stage's quality is steady (stationary and converged)");
+  t.add("max_time", "1", "1 if the drag run ended on drag.max_time rather than its stop rule");
   for (const auto& p : data.points)
     t.row({double(p.series), double(p.n_intruder), p.delta, p.phi, p.force, p.v, p.v_error,
-           double(p.state), p.state == 0 ? 1.0 : 0.0, p.state == 0 ? 0.0 : p.v});
+           double(p.state), p.state == 0 ? 1.0 : 0.0, p.state == 0 ? 0.0 : p.v,
+           p.steady ? 1.0 : 0.0, p.reached_max_time ? 1.0 : 0.0});
   return t;
 }
 

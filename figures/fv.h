@@ -20,7 +20,9 @@ struct FvPoint {
   double force = 0.0;  // k_n d
   double v = 0.0;      // d/sqrt(m/k_n)
   double v_error = 0.0;
-  int state = 2;  // 0 stuck, 1 creeping, 2 moving
+  int state = 2;                  // 0 stuck, 1 creeping, 2 moving
+  bool steady = false;            // the steady stage's quality is "steady" (stationary, converged)
+  bool reached_max_time = false;  // the drag run ended on drag.max_time, not by its stop rule
 };
 
 struct FvSeries {
@@ -74,6 +76,6 @@ FvCurve drag_law_curve(const DragLaw& law, double F_Y, double f_max, int n = 200
 // axes: filled down triangles on the bottom edge), the optional curve, axes
 // and legend.
 PlotFrame draw_fv(render::Canvas& canvas, const render::Rect& area, const FvData& data,
-             const std::optional<FvCurve>& curve, bool log_axes);
+                  const std::optional<FvCurve>& curve, bool log_axes);
 
 }  // namespace granudrag::figures

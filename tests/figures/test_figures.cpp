@@ -57,6 +57,11 @@ io::ArtifactData steady(double F, double V, double err, const std::string& state
   d.put_scalar("V", V, "d/sqrt(m/k_n)", "");
   d.put_scalar("V_error", err, "d/sqrt(m/k_n)", "");
   d.set_attribute("state", state);
+  // As the steady stage flags them: moving runs here converged, stuck ones
+  // ended on the stuck rule, creeping ones on max_time.
+  d.set_attribute("quality", state == "moving" ? "steady" : state == "stuck" ? "stuck" : "max_time");
+  d.set_attribute("stop_reason",
+                  state == "moving" ? "converged" : state == "stuck" ? "stuck" : "max_time");
   return d;
 }
 
@@ -185,9 +190,17 @@ TEST(Figures, Fig2TableOrdersSeriesFlagsStuckAndFitsEq4) {
   const std::string text(csv.begin(), csv.end());
   EXPECT_EQ(text.substr(0, text.find('\n')),
             "series,N_intruder,Delta [d],phi,F_drag [k_n d],V [d/sqrt(m/k_n)],"
-            "V_error [d/sqrt(m/k_n)],state,stuck,V_plotted [d/sqrt(m/k_n)]");
+            "V_error [d/sqrt(m/k_n)],state,stuck,V_plotted [d/sqrt(m/k_n)],steady,max_time");
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 6);
-  EXPECT_NE(text.find("2,1,nan,0.8,0.04,0.02,0.001,2,0,0.02\n"), std::string::npos);
+  EXPECT_NE(text.find("2,1,nan,0.8,0.04,0.02,0.001,2,0,0.02,1,0\n"), std::string::npos);
+  // Every stuck row is flagged not steady and not ended on max_time; creeping rows ended on it.
+  for (std::size_t i = 0; i < t["state"].values.size(); ++i) {
+    if (t["state"].values[i] == 0) {
+      EXPECT_EQ(t["steady"].values[i], 0.0);
+      EXPECT_EQ(t["max_time"].values[i], 0.0);
+    }
+    if (t["state"].values[i] == 1) EXPECT_EQ(t["max_time"].values[i], 1.0);
+  }
 }
 
 TEST(Figures, Fig2PngHasItsSizeIsDeterministicAndShowsTheMarkers) {
