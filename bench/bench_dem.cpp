@@ -38,13 +38,15 @@ int main(int argc, char** argv) {
     Simulation warm(scene, p, packed.state);
     warm.run(20000);
     start = warm.state();
-    std::printf("after 20000 warm-up steps: intruder x = %.4f d, V = %.3e d/t0, F_drag = %.3g, skin = %.3g d\n",
-                warm.intruder_x(0), warm.intruder_vx(0), p.drag_force, p.neighbor_skin);
+    std::printf(
+        "after 20000 warm-up steps: intruder x = %.4f d, V = %.3e d/t0, F_drag = %.3g, skin = %.3g "
+        "d\n",
+        warm.intruder_x(0), warm.intruder_vx(0), p.drag_force, p.neighbor_skin);
   }
   const double particles = static_cast<double>(start.size());
-  std::printf("paper scene: %zu particles (%lld mobile, %lld wall, 2 intruders), dt = %.5f t0\n", start.size(),
-              static_cast<long long>(start.count(Kind::Mobile)), static_cast<long long>(start.count(Kind::Wall)),
-              default_time_step(scene, p.contact));
+  std::printf("paper scene: %zu particles (%lld mobile, %lld wall, 2 intruders), dt = %.5f t0\n",
+              start.size(), static_cast<long long>(start.count(Kind::Mobile)),
+              static_cast<long long>(start.count(Kind::Wall)), default_time_step(scene, p.contact));
   double rate1 = 0.0;
   const int max_threads = argc > 5 ? std::atoi(argv[5]) : 2;
   for (int threads = 1; threads <= max_threads; ++threads) {
@@ -56,15 +58,18 @@ int main(int argc, char** argv) {
       Simulation sim(scene, p, start);
       const auto t0 = std::chrono::steady_clock::now();
       sim.run(steps);
-      const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double sec =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       best = std::max(best, particles * static_cast<double>(steps) / sec);
       rebuilds = sim.neighbor_rebuilds();
       contacts = sim.contacts().size();
     }
     if (threads == 1) rate1 = best;
-    std::printf("threads %d: %.3e particle-steps/s (best of %d x %ld steps; %lld list rebuilds, %zu contacts)%s\n", threads,
-                best, repeats, steps, static_cast<long long>(rebuilds), contacts,
-                threads == 1 ? "" : "");
+    std::printf(
+        "threads %d: %.3e particle-steps/s (best of %d x %ld steps; %lld list rebuilds, %zu "
+        "contacts)%s\n",
+        threads, best, repeats, steps, static_cast<long long>(rebuilds), contacts,
+        threads == 1 ? "" : "");
     if (threads == 2) std::printf("speed-up on 2 threads: %.2fx\n", best / rate1);
   }
   rusage ru{};

@@ -1,8 +1,17 @@
 #!/usr/bin/env bash
-# Runs every benchmark binary the build produced (make bench).
+# Runs every benchmark binary the build produced (make bench). bench_lammps
+# needs Debian's lammps (and mpirun for its 2-rank runs): installed here, by
+# name, when missing.
 set -euo pipefail
 build=${1:-build}
 found=0
+if ! command -v lmp >/dev/null 2>&1; then
+  echo "bench: installing lammps (Debian) for bench_lammps"
+  sudo_cmd=()
+  [ "$(id -u)" -ne 0 ] && command -v sudo >/dev/null 2>&1 && sudo_cmd=(sudo)
+  "${sudo_cmd[@]}" apt-get install -y --no-install-recommends lammps ||
+    echo "bench: lammps could not be installed; bench_lammps will say so"
+fi
 for b in "$build"/bench/bench_*; do
   [ -x "$b" ] || continue
   found=1

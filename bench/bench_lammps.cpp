@@ -1,0 +1,256 @@
+// granudrag against LAMMPS on the paper scene (docs/performance.md).
+//
+// The same state runs in both codes for the same number of steps with the
+// same dt, contact law and boundary conditions, and the throughput
+// (particle-steps per second of the time-stepping loop, set-up excluded) is
+// compared, runs interleaved A B A B so that machine load affects both:
+//   - scene: N = 4000 (3876 mobile, 124 wall disks) plus two intruders,
+//     D = 10 d, Delta = 20 d, phi = 0.80, packed and warmed up by granudrag
+//     (20000 steps at F_drag = 2.5e-2 k_n d), then written to a LAMMPS data
+//     file with positions, velocities and spins;
+//   - contact law: LAMMPS `pair_style granular` with `hooke k_n eta_n`,
+//     `damping velocity` (F = -eta v_n with eta itself, not eta times the
+//     effective mass as gran/hooke/history does), `tangential
+//     linear_history k_t 1.0 mu` (eta_t = 1.0 eta_n): the paper's Eqs. (2-3)
+//     with k_n = k_t = 1, eta_n = eta_t = 1, mu = 0.2. Tangential springs
+//     start from zero in LAMMPS (the warm-up's are not exported);
+//   - disks rotate (`fix nve/sphere disc`: inertia m r^2/2, as ours); wall
+//     disks are particles with no integrator (fixed), their mutual pairs
+//     excluded from the neighbour list; intruders are big particles moved
+//     by `fix nve` in x only (`setforce NULL 0 NULL`, no spin), each on its
+//     own (our `intruder.motion: independent`; the rigid pair of the paper
+//     costs the same), pulled by `fix addforce`; neighbour style `multi`;
+//   - bottom friction: off in both, or on in both as -mu_b m g v/|v|
+//     (LAMMPS: `fix addforce` with atom-style variables; ours: the naive
+//     sign law, BottomFriction::NaiveSign).
+// LAMMPS runs serially (`lmp`) and with 2 MPI ranks (`mpirun -np 2 lmp`);
+// granudrag with 1 and 2 OpenMP threads. The check that the two codes
+// simulate the same thing: the intruder displacement over the run.
+//
+//   bench_lammps [steps] [pairs] [workdir]
+//     defaults 5000 steps, 3 interleaved pairs per setting, /tmp/granudrag-lammps
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "dem/dem.h"
+
+using namespace granudrag::dem;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Timing {
+  double seconds = 0.0;       // time-stepping loop only
+  double displacement = 0.0;  // mean intruder x displacement over the run, d
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// LAMMPS data file: atom_style sphere (id type diameter density x y z), types
+// 1 small, 2 large, 3 wall, 4 intruder; velocities with spins.
+void write_data(const std::string& path, const Scene& scene, const State& s) {
+  std::ofstream out(path);
+  out.precision(17);
+  const double lx = scene.lx, ly = scene.ly;
+  out << "granudrag paper scene\n\n" << s.size() << " atoms\n4 atom types\n\n";
+  out << -0.5 * lx << " " << 0.5 * lx << " xlo xhi\n";
+  out << -0.5 * ly - 1.0 << " " << 0.5 * ly + 1.0 << " ylo yhi\n";
+  out << "-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n";
+  const double density = 4.0 / kPi;  // mass per area: m = 1 for d = 1
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    int type = 1;
+    if (s.kind[i] == std::int32_t(Kind::Wall))
+      type = 3;
+    else if (s.kind[i] == std::int32_t(Kind::Intruder))
+      type = 4;
+    else if (s.species[i] == std::int32_t(Species::Large))
+      type = 2;
+    out << i + 1 << " " << type << " " << 2.0 * s.radius[i] << " " << density << " " << s.x[i]
+        << " " << s.y[i] << " 0\n";
+  }
+  out << "\nVelocities\n\n";
+  for (std::size_t i = 0; i < s.size(); ++i)
+    out << i + 1 << " " << s.vx[i] << " " << s.vy[i] << " 0 0 0 "
+        << (s.omega.empty() ? 0.0 : s.omega[i]) << "\n";
+}
+
+void write_input(const std::string& path, const std::string& data, double dt, long steps,
+                 double drag, bool bottom_friction, double mu_b, double g, std::size_t n) {
+  std::ofstream in(path);
+  in.precision(17);
+  in << "units lj\ndimension 2\natom_style sphere\natom_modify map array\nboundary p f p\n"
+     << "comm_modify vel yes\n"
+     << "read_data " << data << "\n";
+  for (int t = 1; t <= 4; ++t) in << "set type " << t << " density/disc " << 4.0 / kPi << "\n";
+  in << "group mobile type 1 2\ngroup intruders type 4\n"
+     << "pair_style granular\n"
+     << "pair_coeff * * hooke 1.0 1.0 tangential linear_history 1.0 1.0 0.2 damping velocity\n"
+     << "neighbor 0.3 multi\nneigh_modify every 1 delay 0 check yes exclude type 3 3\n"
+     << "timestep " << dt << "\n"
+     << "fix integrate mobile nve/sphere disc\n"
+     << "fix move_intruders intruders nve\n"
+     << "fix x_only intruders setforce NULL 0.0 NULL\n"
+     << "fix pull intruders addforce " << drag << " 0.0 0.0\n"
+     << "fix plane all enforce2d\n";
+  if (bottom_friction) {
+    in << "variable speed atom sqrt(vx*vx+vy*vy)\n"
+       << "variable fbx atom -" << mu_b * g << "*mass*vx/(v_speed+1.0e-300)\n"
+       << "variable fby atom -" << mu_b * g << "*mass*vy/(v_speed+1.0e-300)\n"
+       << "fix bottom mobile addforce v_fbx v_fby 0.0\n";
+  }
+  in << "variable xa equal x[" << n - 1 << "]\nvariable xb equal x[" << n << "]\n"
+     << "thermo_style custom step v_xa v_xb\nthermo_modify norm no\nthermo " << steps << "\n"
+     << "run " << steps << "\n";
+}
+
+std::string run_command(const std::string& cmd) {
+  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t k = std::fread(buf, 1, sizeof buf, p)) out.append(buf, k);
+  if (::pclose(p) != 0) {
+    std::fprintf(stderr, "command failed: %s\n%s\n", cmd.c_str(), out.c_str());
+    std::exit(1);
+  }
+  return out;
+}
+
+// LAMMPS: "Loop time of T on P procs for S steps" and the two thermo rows.
+Timing run_lammps(const std::string& dir, int ranks, double lx) {
+  const std::string lmp = ranks == 1 ? "lmp"
+                                     : "mpirun --allow-run-as-root --oversubscribe -np " +
+                                           std::to_string(ranks) + " lmp";
+  const std::string out =
+      run_command("cd " + dir + " && OMP_NUM_THREADS=1 " + lmp + " -log none -in in.paper");
+  Timing t;
+  std::smatch m;
+  if (!std::regex_search(out, m, std::regex(R"(Loop time of ([0-9.eE+-]+) on)"))) {
+    std::fprintf(stderr, "no loop time in LAMMPS output:\n%s\n", out.c_str());
+    std::exit(1);
+  }
+  t.seconds = std::stod(m[1].str());
+  // Thermo rows "step xa xb": the first and the last.
+  std::vector<std::vector<double>> rows;
+  std::istringstream lines(out);
+  std::string line;
+  bool in_table = false;
+  while (std::getline(lines, line)) {
+    if (line.find("Step") != std::string::npos && line.find("v_xa") != std::string::npos) {
+      in_table = true;
+      continue;
+    }
+    if (in_table) {
+      std::istringstream f(line);
+      std::vector<double> r(3);
+      if (f >> r[0] >> r[1] >> r[2])
+        rows.push_back(r);
+      else
+        in_table = false;
+    }
+  }
+  if (rows.size() >= 2) {
+    auto unwrap = [&](double d) { return d - lx * std::round(d / lx); };
+    // Each intruder moves much less than lx in one run.
+    t.displacement =
+        0.5 * (unwrap(rows.back()[1] - rows.front()[1]) + unwrap(rows.back()[2] - rows.front()[2]));
+  }
+  return t;
+}
+
+Timing run_granudrag(const Scene& scene, const DynamicsParams& p, const State& start, long steps) {
+  Simulation sim(scene, p, start);
+  const double x0 = 0.5 * (sim.intruder_x(0) + sim.intruder_x(1));
+  const auto t0 = std::chrono::steady_clock::now();
+  sim.run(steps);
+  Timing t;
+  t.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  t.displacement = 0.5 * (sim.intruder_x(0) + sim.intruder_x(1)) - x0;
+  return t;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const long steps = argc > 1 ? std::atol(argv[1]) : 5000;
+  const int pairs = argc > 2 ? std::atoi(argv[2]) : 3;
+  const std::string dir = argc > 3 ? argv[3] : "/tmp/granudrag-lammps";
+  ::mkdir(dir.c_str(), 0755);
+  if (std::system("command -v lmp > /dev/null") != 0) {
+    std::fprintf(stderr, "lmp not found: install Debian's lammps (scripts/bench.sh does)\n");
+    return 1;
+  }
+
+  const Scene scene = paper_scene();
+  PackParams pp;
+  pp.target_phi = 0.80;
+  const PackResult packed = pack(scene, pp, 2024);
+  DynamicsParams p;
+  p.drag_force = 2.5e-2;
+  p.rotation = true;
+  p.intruder_motion = IntruderMotion::Independent;
+  State start;
+  {
+    Simulation warm(scene, p, packed.state);
+    warm.run(20000);
+    start = warm.state();
+  }
+  const double dt = default_time_step(scene, p.contact);
+  const std::size_t n = start.size();
+  std::printf("paper scene: %zu particles, dt = %.6f t0, %ld steps per run, %d interleaved pairs\n",
+              n, dt, steps, pairs);
+  std::printf("%-18s %-8s %14s %14s %8s %12s %12s\n", "bottom friction", "workers",
+              "granudrag p-s/s", "LAMMPS p-s/s", "ratio", "dx ours [d]", "dx LAMMPS [d]");
+
+  write_data(dir + "/paper.data", scene, start);
+  double serial_ratio = 0.0, ours_rate[2] = {0, 0};
+  for (bool friction : {false, true}) {
+    write_input(dir + "/in.paper", "paper.data", dt, steps, p.drag_force, friction, p.mu_bottom,
+                p.gravity, n);
+    DynamicsParams q = p;
+    q.bottom_friction = friction ? BottomFriction::NaiveSign : BottomFriction::Off;
+    for (int workers : {1, 2}) {
+      q.threads = workers;
+      std::vector<double> ours, theirs, ratios;
+      Timing last_ours, last_theirs;
+      for (int k = 0; k < pairs; ++k) {
+        last_ours = run_granudrag(scene, q, start, steps);
+        last_theirs = run_lammps(dir, workers, scene.lx);
+        const double a = double(n) * double(steps) / last_ours.seconds;
+        const double b = double(n) * double(steps) / last_theirs.seconds;
+        ours.push_back(a);
+        theirs.push_back(b);
+        ratios.push_back(a / b);
+      }
+      std::printf("%-18s %-8s %14.4g %14.4g %8.2f %12.4f %12.4f\n",
+                  friction ? "on (sign law)" : "off", workers == 1 ? "1" : "2", median(ours),
+                  median(theirs), median(ratios), last_ours.displacement, last_theirs.displacement);
+      std::printf("    ratio of each pair:");
+      for (double r : ratios) std::printf(" %.2f", r);
+      std::printf("\n");
+      if (friction) {
+        ours_rate[workers - 1] = median(ours);
+        if (workers == 1) serial_ratio = median(ratios);
+      }
+    }
+  }
+  std::printf(
+      "with bottom friction: granudrag %.2fx LAMMPS serial; granudrag 2-thread speedup %.2fx\n",
+      serial_ratio, ours_rate[1] / ours_rate[0]);
+  return 0;
+}

@@ -1,0 +1,81 @@
+// How the cost grows with N (docs/performance.md): the paper's set-up at
+// N = 1k, 4k, 16k, 64k and 256k disks, phi = 0.80, aspect ratio 1.5, two
+// intruders D = 10 d, Delta = 20 d; the box from the size model (App. A,
+// model::solve_system_size, as the size stage does), packed by FIRE, warmed
+// up at F_drag = 2.5e-2 k_n d with rotating disks and bottom friction, then
+// timed. Reports particle-steps per second (flat in N if the neighbour grid
+// and the force loop are O(N) and the hot arrays stay cache-friendly), the
+// pack time, and the memory per particle: the growth of the peak resident
+// set (getrusage) while the simulation of that N is built and run, divided
+// by N (sizes run in increasing order, so each one raises the peak).
+//
+//   bench_scaling [max_N] [steps] [threads]
+//     defaults 256000, 1000 timed steps (after 500 warm-up steps), 1 thread
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+
+#include "dem/dem.h"
+#include "model/system_size.h"
+
+using namespace granudrag;
+
+namespace {
+
+double peak_rss_mib() {
+  struct rusage u {};
+  ::getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::int64_t max_n = argc > 1 ? std::atoll(argv[1]) : 256000;
+  const long steps = argc > 2 ? std::atol(argv[2]) : 1000;
+  const int threads = argc > 3 ? std::atoi(argv[3]) : 1;
+  std::printf("%8s %8s %9s %7s %10s %12s %14s %12s\n", "N", "Lx [d]", "Ly [d]", "phi", "pack [s]",
+              "run [s]", "p-steps/s", "B/particle");
+  for (std::int64_t n : {1000, 4000, 16000, 64000, 256000}) {
+    if (n > max_n) break;
+    model::SystemSizeInput in;
+    in.N = n;
+    const model::SystemSize size = model::solve_system_size(in);
+    dem::Scene scene;
+    scene.lx = size.Lx;
+    scene.ly = size.Ly;
+    scene.n_small = size.n_small;
+    scene.n_large = size.n_large;
+    const double rss0 = peak_rss_mib();
+
+    dem::PackParams pp;
+    pp.target_phi = 0.80;
+    pp.phi_tolerance = 2e-3;  // integer counts in a small box
+    const auto tp = std::chrono::steady_clock::now();
+    const dem::PackResult packed = dem::pack(scene, pp, 2024);
+    const double pack_s = seconds_since(tp);
+
+    dem::DynamicsParams p;
+    p.drag_force = 2.5e-2;
+    p.rotation = true;
+    p.threads = threads;
+    dem::Simulation sim(scene, p, packed.state);
+    sim.run(500);
+    const auto t0 = std::chrono::steady_clock::now();
+    sim.run(steps);
+    const double run_s = seconds_since(t0);
+    const double particles = double(packed.state.size());
+    const double bytes = (peak_rss_mib() - rss0) * 1024.0 * 1024.0 / particles;
+    std::printf("%8lld %8.0f %9.2f %7.4f %10.2f %12.2f %14.4g %12.0f\n", static_cast<long long>(n),
+                scene.lx, scene.ly, packed.phi, pack_s, run_s, particles * double(steps) / run_s,
+                bytes);
+    std::fflush(stdout);
+  }
+  return 0;
+}
