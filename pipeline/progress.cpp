@@ -84,6 +84,7 @@ ProgressBoard::~ProgressBoard() {
   if (renderer_.joinable()) renderer_.join();
   std::lock_guard<std::mutex> lock(mu_);
   clear_locked();
+  if (!status_.empty() && (live_ || !status_printed_)) out_ << status_ << "\n";
   out_.flush();
 }
 
@@ -125,6 +126,25 @@ void ProgressBoard::log(const std::string& line) {
   out_.flush();
 }
 
+void ProgressBoard::set_status(const std::string& line) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (line == status_) return;
+  status_ = line;
+  status_printed_ = false;
+  if (live_) {
+    redraw_locked();
+    return;
+  }
+  auto now = Clock::now();
+  if (status_.empty() ||
+      std::chrono::duration<double>(now - status_printed_at_).count() < plain_interval_)
+    return;
+  out_ << status_ << "\n";
+  out_.flush();
+  status_printed_ = true;
+  status_printed_at_ = now;
+}
+
 void ProgressBoard::clear_locked() {
   if (!live_ || drawn_lines_ == 0) return;
   for (int i = 0; i < drawn_lines_; ++i) out_ << "\x1b[1A\x1b[2K";
@@ -138,6 +158,10 @@ void ProgressBoard::redraw_locked() {
     std::string l = e->line();
     if (l.size() > 150) l.resize(150);
     out_ << l << "\n";
+    ++drawn_lines_;
+  }
+  if (!status_.empty()) {
+    out_ << status_.substr(0, 150) << "\n";
     ++drawn_lines_;
   }
   out_.flush();

@@ -5,6 +5,11 @@
 // with permanent log lines printed above it. Elsewhere (CI, pipes) the same
 // information comes as plain log lines, at most one per task every
 // `plain_interval` seconds.
+//
+// A status line (set_status: an executor's pending / running / done /
+// failed counts) is drawn under the running tasks on a terminal; elsewhere
+// it is printed when it changes, at most once every `plain_interval`
+// seconds, and its last value once more when the board closes.
 #pragma once
 
 #include <chrono>
@@ -32,6 +37,8 @@ class ProgressBoard {
 
   std::unique_ptr<TaskProgress> start(const std::string& label);
   void log(const std::string& line);
+  // Replaces the status line (empty: none).
+  void set_status(const std::string& line);
 
   struct Entry;
 
@@ -50,6 +57,9 @@ class ProgressBoard {
   std::condition_variable cv_;
   std::list<std::unique_ptr<Entry>> entries_;
   int drawn_lines_ = 0;
+  std::string status_;
+  bool status_printed_ = true;  // plain mode: the last value has been printed
+  std::chrono::steady_clock::time_point status_printed_at_{};
   bool stop_ = false;
   std::thread renderer_;
 };

@@ -4,11 +4,13 @@
 
 #include <chrono>
 #include <condition_variable>
-#include <deque>
 #include <ctime>
+#include <deque>
 #include <mutex>
 #include <optional>
 #include <thread>
+
+#include "pipeline/executor.h"
 
 namespace granudrag::pipeline {
 
@@ -25,16 +27,6 @@ std::string hostname() {
   char buf[256] = {0};
   if (::gethostname(buf, sizeof buf - 1) != 0) return "";
   return buf;
-}
-
-std::set<std::size_t> forced_tasks(const TaskGraph& g, const std::set<std::string>& force) {
-  std::set<std::size_t> out;
-  for (const auto& t : g.tasks()) {  // dependency order: upstream first
-    bool f = force.count(t->stage->name()) > 0;
-    for (const auto& [name, up] : t->inputs) f = f || out.count(up->index);
-    if (f) out.insert(t->index);
-  }
-  return out;
 }
 
 // Runs a search stage: each probe is a task of a small graph of its own
@@ -76,12 +68,96 @@ StageResult run_search(const SearchStage& search, const Task& t, const TaskGraph
 
 }  // namespace
 
-RunSummary run_graph(const TaskGraph& graph, ArtifactStore& store, const RunOptions& options,
-                     ProgressBoard& board) {
+std::set<std::size_t> forced_tasks(const TaskGraph& g, const std::set<std::string>& force) {
+  std::set<std::size_t> out;
+  for (const auto& t : g.tasks()) {  // dependency order: upstream first
+    bool f = force.count(t->stage->name()) > 0;
+    for (const auto& [name, up] : t->inputs) f = f || out.count(up->index);
+    if (f) out.insert(t->index);
+  }
+  return out;
+}
+
+TaskOutcome compute_task(const Task& t, const TaskGraph& graph, ArtifactStore& store,
+                         const RunOptions& options, ProgressBoard& board, bool forced) {
+  TaskOutcome out;
+  auto t0 = std::chrono::steady_clock::now();
+  const std::string& stage = t.stage->name();
+  auto warn = [&](const std::string& w) { board.log(w); };
+  try {
+    ArtifactLock lock;
+    if (options.lock_artifacts) lock = store.lock(stage, t.key);
+    if (!forced) {
+      auto cached = store.load(stage, t.key, warn);
+      if (cached) {
+        out.kind = TaskOutcome::Kind::Cached;
+        out.path = store.path_for(stage, t.key);
+        return out;
+      }
+    }
+    std::map<std::string, io::ArtifactData> loaded;
+    std::map<std::string, const io::ArtifactData*> inputs;
+    for (const auto& [name, up] : t.inputs) {
+      auto data = store.load(up->stage->name(), up->key, warn);
+      if (!data)
+        throw std::runtime_error("input " + up->label + " (" + up->key.substr(0, 12) +
+                                 ") vanished from the cache");
+      loaded.emplace(name, std::move(*data));
+    }
+    for (auto& [name, d] : loaded) inputs[name] = &d;
+    StageResult result;
+    if (const auto* search = dynamic_cast<const SearchStage*>(t.stage)) {
+      result = run_search(*search, t, graph, inputs, store, options, board);
+    } else {
+      auto progress = board.start(t.label);
+      StageContext ctx(*t.stage, t.config, inputs, *progress, options.threads);
+      ctx.set_input_names(t.input_order);
+      result = t.stage->run(ctx);
+    }
+    result.data.set_attribute(kAttrSummary, result.summary.dump());
+    Provenance prov;
+    prov.wall_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    prov.threads = options.threads;
+    prov.finished_utc = utc_now();
+    prov.host = hostname();
+    if (options.lock_artifacts) {
+      out.path = store.save(t.manifest, t.label, std::move(result.data), prov);
+    } else {
+      // Without the lock another process may write the same key at the same
+      // time. Each writer renames its own temporary file into place and the
+      // bytes are identical, so the artifact is never damaged; but a writer
+      // removes the temporaries it finds of its key, which can make the
+      // other's rename fail. That writer tries again, unless the artifact
+      // has appeared meanwhile.
+      for (int attempt = 1;; ++attempt) {
+        try {
+          out.path = store.save(t.manifest, t.label, result.data, prov);
+          break;
+        } catch (const std::exception& e) {
+          if (store.check(stage, t.key) == ArtifactState::Valid) {
+            out.path = store.path_for(stage, t.key);
+            board.log(t.label + ": written by a concurrent writer (" + e.what() + ")");
+            break;
+          }
+          if (attempt == 3) throw;
+          std::this_thread::sleep_for(std::chrono::milliseconds(200 * attempt));
+        }
+      }
+    }
+    out.kind = TaskOutcome::Kind::Computed;
+  } catch (const std::exception& e) {
+    out.kind = TaskOutcome::Kind::Failed;
+    out.message = e.what();
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+void LocalExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const RunOptions& options,
+                            ProgressBoard& board, std::vector<TaskOutcome>& outcomes) {
   const auto& tasks = graph.tasks();
   const std::size_t n = tasks.size();
-  RunSummary summary;
-  summary.outcomes.resize(n);
   const std::set<std::size_t> forced = forced_tasks(graph, options.force);
 
   std::mutex mu;
@@ -91,57 +167,6 @@ RunSummary run_graph(const TaskGraph& graph, ArtifactStore& store, const RunOpti
   for (const auto& t : tasks) waiting[t->index] = static_cast<int>(t->inputs.size());
   std::size_t done_count = 0;
 
-  auto execute = [&](const Task& t) -> TaskOutcome {
-    TaskOutcome out;
-    auto t0 = std::chrono::steady_clock::now();
-    const std::string& stage = t.stage->name();
-    try {
-      ArtifactLock lock = store.lock(stage, t.key);
-      if (!forced.count(t.index)) {
-        auto cached = store.load(stage, t.key, [&](const std::string& w) { board.log(w); });
-        if (cached) {
-          out.kind = TaskOutcome::Kind::Cached;
-          out.path = store.path_for(stage, t.key);
-          return out;
-        }
-      }
-      std::map<std::string, io::ArtifactData> loaded;
-      std::map<std::string, const io::ArtifactData*> inputs;
-      for (const auto& [name, up] : t.inputs) {
-        auto data = store.load(up->stage->name(), up->key,
-                               [&](const std::string& w) { board.log(w); });
-        if (!data)
-          throw std::runtime_error("input " + up->label + " (" + up->key.substr(0, 12) +
-                                   ") vanished from the cache");
-        loaded.emplace(name, std::move(*data));
-      }
-      for (auto& [name, d] : loaded) inputs[name] = &d;
-      StageResult result;
-      if (const auto* search = dynamic_cast<const SearchStage*>(t.stage)) {
-        result = run_search(*search, t, graph, inputs, store, options, board);
-      } else {
-        auto progress = board.start(t.label);
-        StageContext ctx(*t.stage, t.config, inputs, *progress, options.threads);
-        ctx.set_input_names(t.input_order);
-        result = t.stage->run(ctx);
-      }
-      result.data.set_attribute(kAttrSummary, result.summary.dump());
-      Provenance prov;
-      prov.wall_seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      prov.threads = options.threads;
-      prov.finished_utc = utc_now();
-      prov.host = hostname();
-      out.path = store.save(t.manifest, t.label, std::move(result.data), prov);
-      out.kind = TaskOutcome::Kind::Computed;
-    } catch (const std::exception& e) {
-      out.kind = TaskOutcome::Kind::Failed;
-      out.message = e.what();
-    }
-    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return out;
-  };
-
   auto worker = [&] {
     std::unique_lock<std::mutex> lock(mu);
     while (true) {
@@ -150,8 +175,8 @@ RunSummary run_graph(const TaskGraph& graph, ArtifactStore& store, const RunOpti
         if (started[i]) continue;
         if (blocked[i]) {  // an upstream failed: skip without running
           started[i] = finished[i] = true;
-          summary.outcomes[i].kind = TaskOutcome::Kind::Skipped;
-          summary.outcomes[i].message = "an upstream task failed";
+          outcomes[i].kind = TaskOutcome::Kind::Skipped;
+          outcomes[i].message = "an upstream task failed";
           ++done_count;
           for (Task* d : tasks[i]->dependents) blocked[d->index] = true;
           continue;
@@ -169,7 +194,7 @@ RunSummary run_graph(const TaskGraph& graph, ArtifactStore& store, const RunOpti
       std::size_t i = *next;
       started[i] = true;
       lock.unlock();
-      TaskOutcome out = execute(*tasks[i]);
+      TaskOutcome out = compute_task(*tasks[i], graph, store, options, board, forced.count(i) > 0);
       const Task& t = *tasks[i];
       switch (out.kind) {
         case TaskOutcome::Kind::Cached:
@@ -188,7 +213,7 @@ RunSummary run_graph(const TaskGraph& graph, ArtifactStore& store, const RunOpti
           break;
       }
       lock.lock();
-      summary.outcomes[i] = out;
+      outcomes[i] = out;
       finished[i] = true;
       ++done_count;
       for (Task* d : t.dependents) {
@@ -205,6 +230,20 @@ RunSummary run_graph(const TaskGraph& graph, ArtifactStore& store, const RunOpti
   for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
   worker();
   for (auto& th : pool) th.join();
+}
+
+RunSummary run_graph(const TaskGraph& graph, ArtifactStore& store, const RunOptions& options,
+                     ProgressBoard& board) {
+  LocalExecutor local;
+  return run_graph(graph, store, options, board, local);
+}
+
+RunSummary run_graph(const TaskGraph& graph, ArtifactStore& store, const RunOptions& options,
+                     ProgressBoard& board, Executor& executor) {
+  const auto& tasks = graph.tasks();
+  RunSummary summary;
+  summary.outcomes.resize(tasks.size());
+  executor.execute(graph, store, options, board, summary.outcomes);
 
   if (!options.out_dir.empty()) {
     for (const auto& t : tasks) {

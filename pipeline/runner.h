@@ -2,6 +2,11 @@
 // computes the rest in dependency order, independent tasks in parallel (up
 // to `jobs` at once), and reports per task. A task that throws writes no
 // artifact; its dependents are skipped; the run reports failure.
+//
+// Where the tasks compute is an Executor's business (pipeline/executor.h):
+// the local thread pool (the default) or SLURM jobs. Whichever runs them,
+// one task is computed by compute_task(), so an artifact is the same file
+// with the same key and the same bytes.
 #pragma once
 
 #include <filesystem>
@@ -22,6 +27,10 @@ struct RunOptions {
   std::set<std::string> force;  // stages to recompute (with everything below them)
   bool log_cached = true;       // print a line for every cached task
   std::filesystem::path out_dir;  // where stages' exports (figures) go; empty: none
+  // Take the per-artifact flock while checking and computing a task. Off in
+  // a SLURM job: flock is not reliable on a cache shared across hosts (NFS),
+  // and the temp-file-and-rename of ArtifactStore::save suffices there.
+  bool lock_artifacts = true;
 };
 
 struct TaskOutcome {
@@ -39,8 +48,25 @@ struct RunSummary {
   bool ok() const { return failed == 0 && skipped == 0; }
 };
 
+class Executor;
+
+// Runs the graph on the local thread pool.
 RunSummary run_graph(const TaskGraph& graph, ArtifactStore& store, const RunOptions& options,
                      ProgressBoard& board);
+// Runs the graph on `executor`, then exports and counts as above.
+RunSummary run_graph(const TaskGraph& graph, ArtifactStore& store, const RunOptions& options,
+                     ProgressBoard& board, Executor& executor);
+
+// The tasks `options.force` recomputes: the forced stages and everything
+// downstream of them.
+std::set<std::size_t> forced_tasks(const TaskGraph& graph, const std::set<std::string>& force);
+
+// Computes one task whose inputs are cached, in this process: loads the
+// inputs, runs the stage (a search runs its probes), saves the artifact.
+// Unless `forced`, a valid cached artifact is returned as Cached instead.
+// With options.lock_artifacts the artifact's flock is held throughout.
+TaskOutcome compute_task(const Task& task, const TaskGraph& graph, ArtifactStore& store,
+                         const RunOptions& options, ProgressBoard& board, bool forced);
 
 // Status of each task without running anything.
 struct TaskStatus {

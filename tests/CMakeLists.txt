@@ -16,7 +16,7 @@ function(granudrag_test name)
     PROPERTIES LABELS "${T_LABELS}")
 endfunction()
 
-foreach(sub model io pipeline dem analysis render figures paper)
+foreach(sub model io pipeline dem analysis render figures paper slurm)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

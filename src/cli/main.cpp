@@ -1,15 +1,19 @@
-// The `granudrag` command: run, status, show, report.
+// The `granudrag` command: run, status, show, report (and run-task, the
+// hidden job command of `run --executor slurm`).
 //
 // Exit codes: 0 success; 2 usage or configuration error (nothing ran, nothing
 // was written); 1 a task failed (its artifact was not written).
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "figures/figures.h"
 #include "io/artifact_file.h"
 #include "model/parameters.h"
+#include "pipeline/executor_slurm.h"
 #include "pipeline/graph.h"
 #include "pipeline/progress.h"
 #include "pipeline/report.h"
@@ -31,8 +35,16 @@ struct Common {
   std::string out = "out";
 };
 
+struct ExecutorChoice {
+  std::string name = "local";
+  std::string partition;
+  int max_jobs = 0;
+  std::vector<std::string> sbatch_args;
+  double poll_seconds = 2.0;
+};
+
 int cmd_run(const Common& c, const std::vector<std::string>& targets, int jobs,
-            const std::vector<std::string>& force, int threads) {
+            const std::vector<std::string>& force, int threads, const ExecutorChoice& executor) {
   io::Config config = io::load_config(c.config, model::paper_schema());
   for (const auto& f : force)
     if (!pipeline::find_stage(f)) throw pipeline::UnknownTarget("--force: unknown stage '" + f + "'");
@@ -43,10 +55,24 @@ int cmd_run(const Common& c, const std::vector<std::string>& targets, int jobs,
   opt.threads = threads > 0 ? threads : static_cast<int>(config.integer("run.threads"));
   opt.force.insert(force.begin(), force.end());
   opt.out_dir = c.out;
+  std::unique_ptr<pipeline::Executor> exec;
+  if (executor.name == "slurm") {
+    pipeline::SlurmOptions so;
+    so.granudrag = fs::read_symlink("/proc/self/exe");
+    so.config = fs::absolute(c.config);
+    so.targets = targets;
+    so.partition = executor.partition;
+    so.max_jobs = executor.max_jobs;
+    so.sbatch_args = executor.sbatch_args;
+    so.poll_seconds = executor.poll_seconds;
+    exec = std::make_unique<pipeline::SlurmExecutor>(std::move(so));
+  } else {
+    exec = std::make_unique<pipeline::LocalExecutor>();
+  }
   pipeline::RunSummary s;
   {
     pipeline::ProgressBoard board(std::cerr, pipeline::ProgressBoard::terminal_is_live());
-    s = pipeline::run_graph(graph, store, opt, board);
+    s = pipeline::run_graph(graph, store, opt, board, *exec);
   }
   std::cout << "granudrag: " << graph.tasks().size() << " task(s): " << s.computed
             << " computed, " << s.cached << " cached";
@@ -57,6 +83,56 @@ int cmd_run(const Common& c, const std::vector<std::string>& targets, int jobs,
     std::cout << "granudrag: " << s.exported.size() << " file(s) written to " << c.out << "\n";
   if (s.computed == 0 && s.ok()) std::cout << "granudrag: nothing to compute, all up to date\n";
   return s.ok() ? kExitOk : kExitFailed;
+}
+
+// One task of the graph of CONFIG (built from the same --target list as
+// the submitting run), found by its key, computed into the cache: the job
+// command of the SLURM executor. Its inputs must be cached already.
+int cmd_run_task(const Common& c, const std::vector<std::string>& targets, const std::string& key,
+                 int threads, bool force) {
+  io::Config config = io::load_config(c.config, model::paper_schema());
+  pipeline::TaskGraph graph = pipeline::TaskGraph::build(config, targets);
+  const pipeline::Task* task = nullptr;
+  int matches = 0;
+  for (const auto& t : graph.tasks())
+    if (key.size() >= 16 && t->key.rfind(key, 0) == 0) task = t.get(), ++matches;
+  if (matches != 1) {
+    std::cerr << "granudrag run-task: " << (matches ? "more than one task" : "no task") << " of "
+              << c.config << " has the key " << key
+              << (matches ? "" : " (was the config changed after the job was submitted?)") << "\n";
+    return kExitUsage;
+  }
+  pipeline::ArtifactStore store(pipeline::ArtifactStore::default_root(c.cache));
+  const char* job = std::getenv("SLURM_JOB_ID");
+  std::cerr << "granudrag run-task: " << task->label << " key " << key << " in "
+            << store.root().string() << (job ? std::string(", SLURM job ") + job : "") << "\n";
+  for (const auto& [name, up] : task->inputs) {
+    if (store.check(up->stage->name(), up->key) == pipeline::ArtifactState::Valid) continue;
+    std::cerr << "granudrag run-task: " << task->label << ": input " << up->label << " ("
+              << up->key.substr(0, 16) << ") is not in the cache\n";
+    return kExitFailed;
+  }
+  pipeline::RunOptions opt;
+  opt.threads = threads > 0 ? threads : static_cast<int>(config.integer("run.threads"));
+  opt.lock_artifacts = false;  // no flock across hosts: save's rename suffices
+  pipeline::TaskOutcome out;
+  {
+    pipeline::ProgressBoard board(std::cerr, false);
+    out = pipeline::compute_task(*task, graph, store, opt, board, force);
+  }
+  switch (out.kind) {
+    case pipeline::TaskOutcome::Kind::Cached:
+      std::cerr << "granudrag run-task: " << task->label << ": already cached " << out.path.string()
+                << "\n";
+      return kExitOk;
+    case pipeline::TaskOutcome::Kind::Computed:
+      std::cerr << "granudrag run-task: " << task->label << ": computed " << out.path.string()
+                << " (" << out.seconds << " s)\n";
+      return kExitOk;
+    default:
+      std::cerr << "granudrag run-task: " << task->label << ": FAILED: " << out.message << "\n";
+      return kExitFailed;
+  }
 }
 
 int cmd_status(const Common& c, const std::vector<std::string>& targets) {
@@ -182,6 +258,32 @@ int main(int argc, char** argv) {
   run->add_option("--force", force, "recompute this stage and everything below it (repeatable)");
   run->add_option("--cache", common.cache, "cache folder (default $GRANUDRAG_CACHE or ./cache)");
   run->add_option("--out", common.out, "folder for figures and their data tables (default ./out)");
+  ExecutorChoice executor;
+  run->add_option("--executor", executor.name,
+                  "where tasks compute: local (threads, default) or slurm (one job per task)")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  run->add_option("--partition", executor.partition, "slurm: the partition to submit to");
+  run->add_option("--max-jobs", executor.max_jobs,
+                  "slurm: jobs queued or running at once (default: no limit)")
+      ->check(CLI::Range(1, 100000));
+  run->add_option("--sbatch-arg", executor.sbatch_args,
+                  "slurm: an argument passed to sbatch as it is, e.g. --sbatch-arg=--time=2:00:00 "
+                  "(repeatable)");
+  run->add_option("--poll-interval", executor.poll_seconds,
+                  "slurm: seconds between squeue calls (default 2)")
+      ->check(CLI::Range(0.05, 600.0));
+
+  auto* run_task = app.add_subcommand("run-task", "compute one task whose inputs are cached");
+  run_task->group("");  // internal: the job command of --executor slurm
+  std::string task_key;
+  bool task_force = false;
+  run_task->add_option("config", common.config, "configuration file (YAML)")->required();
+  run_task->add_option("--key", task_key, "the task's key (or its first 16 or more hex digits)")
+      ->required();
+  run_task->add_option("--target", targets, "the --target list of the submitting run");
+  run_task->add_option("--threads", threads, "threads in the task")->check(CLI::Range(1, 256));
+  run_task->add_option("--cache", common.cache, "cache folder");
+  run_task->add_flag("--force", task_force, "recompute even if cached");
 
   auto* status = app.add_subcommand("status", "list every task as cached, missing, stale or corrupt, and why");
   status->add_option("config", common.config, "configuration file (YAML)")->required();
@@ -210,7 +312,8 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (run->parsed()) return cmd_run(common, targets, jobs, force, threads);
+    if (run->parsed()) return cmd_run(common, targets, jobs, force, threads, executor);
+    if (run_task->parsed()) return cmd_run_task(common, targets, task_key, threads, task_force);
     if (status->parsed()) return cmd_status(common, targets);
     if (show->parsed()) return cmd_show(common, artifact, as_json);
     if (report->parsed()) return cmd_report(common);

@@ -1,0 +1,74 @@
+// Runs the tasks of a graph as SLURM jobs.
+//
+// Each task whose inputs are in the store is submitted as one job,
+//   sbatch --job-name=gd-<key16>-<cache6> --output=<cache>/slurm/<stage>-<key16>.log
+//          --wrap "granudrag run-task CONFIG --cache CACHE --key KEY [--target T]..."
+// and the job computes exactly that task into the shared cache through
+// compute_task() and ArtifactStore::save, as a local run would.
+//
+// Dependencies: the submitting process waits and submits a task once its
+// inputs have landed in the cache, rather than chaining jobs with
+// --dependency=afterok. That way a job only ever starts when its inputs
+// are verified artifacts, a failed job cannot leave dependents pending
+// forever (afterok does unless the cluster sets kill_invalid_depend), and a
+// restarted submitter needs no knowledge of an earlier one's job chains.
+// The sweeps are wide and shallow (size, pack, equilibrate, drag, steady),
+// so waiting costs a few polls per level.
+//
+// Polling: every poll interval the executor lists its jobs with
+// `squeue --me -h -o "%i %j %T"`. A job that has left the queue is done if
+// its artifact is valid, else failed: the failure names the job id, the
+// state and exit code from `scontrol show job -o` (kept MinJobAge seconds;
+// no sacct is needed) and the tail of the job's log. Dependents of a
+// failed task are skipped. `scancel` is one such failure.
+//
+// Resumption: the job name carries the first 16 hex digits of the task key
+// and a tag of the cache folder, so a restarted submitter finds what it
+// submitted before: a task with a valid artifact is cached, a task whose job
+// is still queued or running is adopted and waited for, never resubmitted.
+// The queue is listed before the artifacts are checked, so a job finishing
+// in between is seen as an artifact, not missed by both.
+//
+// No lock is held across hosts: jobs run with RunOptions::lock_artifacts
+// off (see compute_task), since flock is not reliable on NFS.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "pipeline/executor.h"
+
+namespace granudrag::pipeline {
+
+struct SlurmOptions {
+  std::filesystem::path granudrag;       // the executable the jobs run (visible on the nodes)
+  std::filesystem::path config;          // the config file (visible on the nodes)
+  std::vector<std::string> targets;      // the --target list the graph was built from
+  std::string partition;                 // empty: the cluster's default
+  int max_jobs = 0;                      // jobs queued or running at once; 0: no limit
+  std::vector<std::string> sbatch_args;  // passed to sbatch as they are
+  double poll_seconds = 2.0;             // between squeue calls
+  // How long a job that left the queue "COMPLETED" may take for its
+  // artifact to become visible (attribute caching on NFS) before it counts
+  // as failed.
+  double artifact_grace_seconds = 30.0;
+};
+
+class SlurmExecutor final : public Executor {
+ public:
+  explicit SlurmExecutor(SlurmOptions options) : options_(std::move(options)) {}
+  void execute(const TaskGraph& graph, ArtifactStore& store, const RunOptions& options,
+               ProgressBoard& board, std::vector<TaskOutcome>& outcomes) override;
+
+ private:
+  SlurmOptions options_;
+};
+
+// The job name of a task: "gd-<first 16 hex digits of key>-<6 of the cache tag>".
+std::string slurm_job_name(const std::string& key, const std::filesystem::path& cache_root);
+// The log file of a task's job: <cache>/slurm/<stage>-<key16>.log.
+std::filesystem::path slurm_log_path(const std::filesystem::path& cache_root,
+                                     const std::string& stage, const std::string& key);
+
+}  // namespace granudrag::pipeline
