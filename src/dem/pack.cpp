@@ -38,8 +38,9 @@ struct Bed {
 };
 
 // Harmonic overlap forces on the mobile disks; returns the largest overlap.
-double overlap_forces(const Bed& b, const HalfList& list, std::vector<double>& pfx, std::vector<double>& pfy,
-                      std::vector<double>& fx, std::vector<double>& fy, double& energy) {
+double overlap_forces(const Bed& b, const HalfList& list, std::vector<double>& pfx,
+                      std::vector<double>& pfy, std::vector<double>& fx, std::vector<double>& fy,
+                      double& energy) {
   double max_ov = 0.0;
   energy = 0.0;
   pfx.resize(list.pairs());
@@ -98,9 +99,11 @@ State make_state(const Scene& scene, const std::vector<DiskPlacement>& mobile) {
   validate_scene(scene);
   std::int64_t n_large = 0;
   for (const DiskPlacement& d : mobile) n_large += d.large ? 1 : 0;
-  if (n_large != scene.n_large || static_cast<std::int64_t>(mobile.size()) - n_large != scene.n_small)
-    throw std::invalid_argument("dem: make_state got " + std::to_string(mobile.size() - n_large) + " small and " +
-                                std::to_string(n_large) + " large disks; the scene has " + std::to_string(scene.n_small) +
+  if (n_large != scene.n_large ||
+      static_cast<std::int64_t>(mobile.size()) - n_large != scene.n_small)
+    throw std::invalid_argument("dem: make_state got " + std::to_string(mobile.size() - n_large) +
+                                " small and " + std::to_string(n_large) +
+                                " large disks; the scene has " + std::to_string(scene.n_small) +
                                 " and " + std::to_string(scene.n_large));
   State s;
   s.lx = scene.lx;
@@ -116,12 +119,13 @@ State make_state(const Scene& scene, const std::vector<DiskPlacement>& mobile) {
     s.kind.push_back(static_cast<std::int32_t>(kd));
   };
   for (const DiskPlacement& d : mobile)
-    add(d.x, d.y, d.large ? scene.large_diameter : scene.small_diameter, d.large ? Species::Large : Species::Small,
-        Kind::Mobile);
+    add(d.x, d.y, d.large ? scene.large_diameter : scene.small_diameter,
+        d.large ? Species::Large : Species::Small, Kind::Mobile);
   const std::int64_t n_wall = wall_count(scene), per_wall = n_wall / 2;
   for (std::int64_t k = 0; k < n_wall; ++k)
     add(-0.5 * scene.lx + (static_cast<double>(k % per_wall) + 0.5) * scene.small_diameter,
-        k < per_wall ? -0.5 * scene.ly : 0.5 * scene.ly, scene.small_diameter, Species::Small, Kind::Wall);
+        k < per_wall ? -0.5 * scene.ly : 0.5 * scene.ly, scene.small_diameter, Species::Small,
+        Kind::Wall);
   for (int k = 0; k < scene.n_intruders; ++k) {
     add(0.0, intruder_y(scene, k), scene.intruder_diameter, Species::Intruder, Kind::Intruder);
     s.mass.back() *= scene.intruder_density;
@@ -136,16 +140,21 @@ State make_state(const Scene& scene, const std::vector<DiskPlacement>& mobile) {
   return s;
 }
 
-PackResult pack(const Scene& scene, const PackParams& pp, std::uint64_t seed, const Progress& progress) {
+PackResult pack(const Scene& scene, const PackParams& pp, std::uint64_t seed,
+                const Progress& progress) {
   validate_scene(scene);
-  if (!(pp.max_overlap > 0)) throw std::invalid_argument("dem: pack max_overlap must be positive (d)");
-  if (pp.max_iterations <= 0) throw std::invalid_argument("dem: pack max_iterations must be positive");
+  if (!(pp.max_overlap > 0))
+    throw std::invalid_argument("dem: pack max_overlap must be positive (d)");
+  if (pp.max_iterations <= 0)
+    throw std::invalid_argument("dem: pack max_iterations must be positive");
   const double phi = nominal_packing_fraction(scene);
   if (pp.target_phi > 0.0 && std::fabs(phi - pp.target_phi) > pp.phi_tolerance)
-    throw std::invalid_argument("dem: the scene gives phi = " + num(phi) + ", not the target phi = " + num(pp.target_phi) +
-                                " (tolerance " + num(pp.phi_tolerance) + ")");
+    throw std::invalid_argument("dem: the scene gives phi = " + num(phi) +
+                                ", not the target phi = " + num(pp.target_phi) + " (tolerance " +
+                                num(pp.phi_tolerance) + ")");
   if (phi >= kClosePacking)
-    throw PackingError("dem: cannot pack phi = " + num(phi) + ": at or above hexagonal close packing " + num(kClosePacking));
+    throw PackingError("dem: cannot pack phi = " + num(phi) +
+                       ": at or above hexagonal close packing " + num(kClosePacking));
 
   Bed b;
   const std::int64_t n_mobile = scene.n_small + scene.n_large;
@@ -193,90 +202,133 @@ PackResult pack(const Scene& scene, const PackParams& pp, std::uint64_t seed, co
       b.y[i] = py;
       placed = true;
     }
-    if (!placed) throw PackingError("dem: could not place disk " + std::to_string(i) + " outside the intruders");
+    if (!placed)
+      throw PackingError("dem: could not place disk " + std::to_string(i) +
+                         " outside the intruders");
   }
 
-  // FIRE.
+  // FIRE. A disk squeezed hard against a wall can be pushed through the
+  // gap between two wall disks while the initial overlaps relax (seen once
+  // in a 64000-disk box). The plain minimisation runs first, so every
+  // packing it gets right stays bit-identical; only if a mobile disk ends
+  // beyond a wall line is the minimisation repeated from the same placement
+  // with confinement: a disk that crosses a wall line is mirrored back
+  // across it and stopped.
+  const std::vector<double> placed_x = b.x, placed_y = b.y;
+  const double wall_line = 0.5 * scene.ly;
+  auto escaped = [&]() {
+    if (!scene.walls) return false;
+    for (std::int32_t i = 0; i < b.n_mobile; ++i)
+      if (std::fabs(b.y[i]) > wall_line) return true;
+    return false;
+  };
   const double skin = 0.3 * scene.small_diameter;
   CellGrid grid;
   const double rmax = std::max(rs, rl);
   grid.setup(scene.lx, -0.5 * scene.ly - rmax, 0.5 * scene.ly + rmax, 2.0 * rmax + skin);
-  HalfList list;
-  std::vector<std::vector<std::int32_t>> scratch;
-  std::vector<double> xref, yref, pfx, pfy;
-  std::vector<double> fx(b.n_mobile, 0.0), fy(b.n_mobile, 0.0), vx(b.n_mobile, 0.0), vy(b.n_mobile, 0.0);
-  auto rebuild = [&]() {
-    grid.bin(b.x.data(), b.y.data(), b.n);
-    build_half_list(grid, DiskArrays{b.x.data(), b.y.data(), b.r.data(), b.fixed.data(), b.n, b.lx}, skin, list, scratch);
-    build_transpose(list, b.n);
-    xref = b.x;
-    yref = b.y;
-  };
-  rebuild();
-  double dt = pp.fire_dt_start, alpha = 0.1;
-  int n_positive = 0;
-  double energy = 0.0, max_ov = 0.0;
+  double max_ov = 0.0;
   std::int64_t it = 0;
-  const std::int64_t report_every = std::max<std::int64_t>(1, pp.max_iterations / 200);
-  for (;; ++it) {
-    max_ov = overlap_forces(b, list, pfx, pfy, fx, fy, energy);
-    if (max_ov <= pp.max_overlap) break;
-    double power = 0.0, vnorm2 = 0.0, fnorm2 = 0.0, fmax2 = 0.0;
-    for (std::int32_t i = 0; i < b.n_mobile; ++i) {
-      power += fx[i] * vx[i] + fy[i] * vy[i];
-      vnorm2 += vx[i] * vx[i] + vy[i] * vy[i];
-      const double f2 = fx[i] * fx[i] + fy[i] * fy[i];
-      fnorm2 += f2;
-      fmax2 = std::max(fmax2, f2);
+  for (bool confine : {false, true}) {
+    if (confine) {
+      if (!escaped()) break;
+      b.x = placed_x;
+      b.y = placed_y;
     }
-    if (std::sqrt(fmax2) < pp.jammed_force)
-      throw PackingError("dem: packing is jammed at phi = " + num(phi) + ": forces balanced (largest " + num(std::sqrt(fmax2)) +
-                         " k_n d) with overlaps up to " + num(max_ov) + " d > " + num(pp.max_overlap) +
-                         " d left after " + std::to_string(it) + " FIRE iterations; the target is above jamming");
-    if (it >= pp.max_iterations)
-      throw PackingError("dem: packing did not converge in " + std::to_string(pp.max_iterations) + " FIRE iterations at phi = " +
-                         num(phi) + ": largest overlap " + num(max_ov) + " d > " + num(pp.max_overlap) +
-                         " d (is the target above jamming?)");
-    if (power > 0.0) {
-      const double mix = fnorm2 > 0.0 ? alpha * std::sqrt(vnorm2 / fnorm2) : 0.0;
+    it = 0;
+    max_ov = 0.0;
+    HalfList list;
+    std::vector<std::vector<std::int32_t>> scratch;
+    std::vector<double> xref, yref, pfx, pfy;
+    std::vector<double> fx(b.n_mobile, 0.0), fy(b.n_mobile, 0.0), vx(b.n_mobile, 0.0),
+        vy(b.n_mobile, 0.0);
+    auto rebuild = [&]() {
+      grid.bin(b.x.data(), b.y.data(), b.n);
+      build_half_list(grid,
+                      DiskArrays{b.x.data(), b.y.data(), b.r.data(), b.fixed.data(), b.n, b.lx},
+                      skin, list, scratch);
+      build_transpose(list, b.n);
+      xref = b.x;
+      yref = b.y;
+    };
+    rebuild();
+    double dt = pp.fire_dt_start, alpha = 0.1;
+    int n_positive = 0;
+    double energy = 0.0;
+    const std::int64_t report_every = std::max<std::int64_t>(1, pp.max_iterations / 200);
+    for (;; ++it) {
+      max_ov = overlap_forces(b, list, pfx, pfy, fx, fy, energy);
+      if (max_ov <= pp.max_overlap) break;
+      double power = 0.0, vnorm2 = 0.0, fnorm2 = 0.0, fmax2 = 0.0;
       for (std::int32_t i = 0; i < b.n_mobile; ++i) {
-        vx[i] = (1.0 - alpha) * vx[i] + mix * fx[i];
-        vy[i] = (1.0 - alpha) * vy[i] + mix * fy[i];
+        power += fx[i] * vx[i] + fy[i] * vy[i];
+        vnorm2 += vx[i] * vx[i] + vy[i] * vy[i];
+        const double f2 = fx[i] * fx[i] + fy[i] * fy[i];
+        fnorm2 += f2;
+        fmax2 = std::max(fmax2, f2);
       }
-      if (++n_positive > 5) {
-        dt = std::min(dt * 1.1, pp.fire_dt_max);
-        alpha *= 0.99;
+      if (std::sqrt(fmax2) < pp.jammed_force)
+        throw PackingError("dem: packing is jammed at phi = " + num(phi) +
+                           ": forces balanced (largest " + num(std::sqrt(fmax2)) +
+                           " k_n d) with overlaps up to " + num(max_ov) + " d > " +
+                           num(pp.max_overlap) + " d left after " + std::to_string(it) +
+                           " FIRE iterations; the target is above jamming");
+      if (it >= pp.max_iterations)
+        throw PackingError("dem: packing did not converge in " + std::to_string(pp.max_iterations) +
+                           " FIRE iterations at phi = " + num(phi) + ": largest overlap " +
+                           num(max_ov) + " d > " + num(pp.max_overlap) +
+                           " d (is the target above jamming?)");
+      if (power > 0.0) {
+        const double mix = fnorm2 > 0.0 ? alpha * std::sqrt(vnorm2 / fnorm2) : 0.0;
+        for (std::int32_t i = 0; i < b.n_mobile; ++i) {
+          vx[i] = (1.0 - alpha) * vx[i] + mix * fx[i];
+          vy[i] = (1.0 - alpha) * vy[i] + mix * fy[i];
+        }
+        if (++n_positive > 5) {
+          dt = std::min(dt * 1.1, pp.fire_dt_max);
+          alpha *= 0.99;
+        }
+      } else {
+        std::fill(vx.begin(), vx.end(), 0.0);
+        std::fill(vy.begin(), vy.end(), 0.0);
+        dt *= 0.5;
+        alpha = 0.1;
+        n_positive = 0;
       }
-    } else {
-      std::fill(vx.begin(), vx.end(), 0.0);
-      std::fill(vy.begin(), vy.end(), 0.0);
-      dt *= 0.5;
-      alpha = 0.1;
-      n_positive = 0;
+      double maxd2 = 0.0;
+      for (std::int32_t i = 0; i < b.n_mobile; ++i) {
+        vx[i] += dt * fx[i];
+        vy[i] += dt * fy[i];
+        double xn = b.x[i] + dt * vx[i];
+        if (xn >= b.half_lx)
+          xn -= b.lx;
+        else if (xn < -b.half_lx)
+          xn += b.lx;
+        b.x[i] = xn;
+        b.y[i] += dt * vy[i];
+        if (confine && std::fabs(b.y[i]) > wall_line) {
+          b.y[i] = std::copysign(2.0 * wall_line - std::fabs(b.y[i]), b.y[i]);
+          vx[i] = vy[i] = 0.0;
+        }
+        const double ddx = minimum_image(xn - xref[i], b.lx, b.half_lx), ddy = b.y[i] - yref[i];
+        maxd2 = std::max(maxd2, ddx * ddx + ddy * ddy);
+      }
+      if (2.0 * std::sqrt(maxd2) > skin) rebuild();
+      if (progress && it % report_every == 0) progress(it, pp.max_iterations);
     }
-    double maxd2 = 0.0;
-    for (std::int32_t i = 0; i < b.n_mobile; ++i) {
-      vx[i] += dt * fx[i];
-      vy[i] += dt * fy[i];
-      double xn = b.x[i] + dt * vx[i];
-      if (xn >= b.half_lx) xn -= b.lx;
-      else if (xn < -b.half_lx) xn += b.lx;
-      b.x[i] = xn;
-      b.y[i] += dt * vy[i];
-      const double ddx = minimum_image(xn - xref[i], b.lx, b.half_lx), ddy = b.y[i] - yref[i];
-      maxd2 = std::max(maxd2, ddx * ddx + ddy * ddy);
-    }
-    if (2.0 * std::sqrt(maxd2) > skin) rebuild();
-    if (progress && it % report_every == 0) progress(it, pp.max_iterations);
+    if (progress) progress(it, pp.max_iterations);
   }
-  if (progress) progress(it, pp.max_iterations);
+  if (escaped())
+    throw PackingError(
+        "dem: a mobile disk ended beyond a wall line after the confined minimisation");
 
   // Renumber the mobile disks along cell rows (stable in the old id).
   std::vector<std::int32_t> order(b.n_mobile);
   std::iota(order.begin(), order.end(), 0);
   std::vector<std::int64_t> key(b.n_mobile);
-  for (std::int32_t i = 0; i < b.n_mobile; ++i) key[i] = static_cast<std::int64_t>(grid.cell_y(b.y[i])) * grid.nx() + grid.cell_x(b.x[i]);
-  std::stable_sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t c) { return key[a] < key[c]; });
+  for (std::int32_t i = 0; i < b.n_mobile; ++i)
+    key[i] = static_cast<std::int64_t>(grid.cell_y(b.y[i])) * grid.nx() + grid.cell_x(b.x[i]);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::int32_t a, std::int32_t c) { return key[a] < key[c]; });
 
   std::vector<DiskPlacement> mobile(b.n_mobile);
   for (std::int32_t k = 0; k < b.n_mobile; ++k) {

@@ -54,6 +54,31 @@ TEST(PaperScene, PacksToPhi080WithSmallOverlaps) {
   EXPECT_GT(worst, 0.0);  // touching, not a dilute gas
 }
 
+// A 64000-disk box (App. A: Lx = 248 d, Ly = 373.83 d): with seed 2024 the
+// unconfined minimisation pushes one disk through the upper wall; the
+// packer must notice and repeat it confined, so that no mobile disk ends
+// beyond a wall line and the run can start (bench_scaling met this).
+TEST(PaperScene, LargeBoxPackingKeepsEveryDiskInside) {
+  Scene scene = paper_scene();
+  scene.lx = 248.0;
+  scene.ly = 373.83179097994741;
+  scene.n_small = scene.n_large = 31752;
+  PackParams pp;
+  pp.target_phi = 0.80;
+  pp.phi_tolerance = 2e-3;
+  const PackResult r = pack(scene, pp, 2024);
+  const State& s = r.state;
+  std::int64_t outside = 0;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (s.kind[i] == 0 && std::fabs(s.y[i]) > 0.5 * scene.ly) ++outside;
+  EXPECT_EQ(outside, 0);
+  EXPECT_LE(r.max_overlap, 1e-3);
+  DynamicsParams p;
+  p.drag_force = 2.5e-2;
+  Simulation sim(scene, p, s);
+  EXPECT_NO_THROW(sim.run(10));
+}
+
 TEST(PaperScene, UnreachablePackingFractionFailsClearly) {
   // 1:1 bidisperse disks at phi = 0.88 in a small walled box: above jamming.
   Scene scene = test::open_scene(20.0, 1.0, 150, 150);
@@ -81,8 +106,8 @@ TEST(PaperScene, EquilibrationEndsWithIntrudersAtRest) {
   DynamicsParams p;
   p.threads = 2;
   const EquilibrateResult r = equilibrate(scene, p, paper_packing().state, eq);
-  std::printf("equilibrated to KE/body %.3e in %.0f t0 (%zu samples), removed |V| = %.3e\n", r.ke_per_body.back(),
-              r.time.back(), r.time.size(), r.intruder_speed_removed);
+  std::printf("equilibrated to KE/body %.3e in %.0f t0 (%zu samples), removed |V| = %.3e\n",
+              r.ke_per_body.back(), r.time.back(), r.time.size(), r.intruder_speed_removed);
   EXPECT_TRUE(r.converged);
   EXPECT_LE(r.ke_per_body.back(), 1e-10);
   EXPECT_GT(r.ke_per_body[1], r.ke_per_body.back());
