@@ -90,8 +90,14 @@ void write_data(const std::string& path, const Scene& scene, const State& s) {
         << (s.omega.empty() ? 0.0 : s.omega[i]) << "\n";
 }
 
+// `hooke_history`: LAMMPS's classic pair gran/hooke/history instead of pair
+// granular. Its dashpots are gamma m_eff v, one gamma for all pairs: gamma =
+// eta / m_eff of the small-small pair (2 / t0) makes the small-small pairs
+// exact; small-large, large-large and disk-intruder pairs are then damped
+// more than ours (m_eff > m/2). A faster, less general kernel, for fairness.
 void write_input(const std::string& path, const std::string& data, double dt, long steps,
-                 double drag, bool bottom_friction, double mu_b, double g, std::size_t n) {
+                 double drag, bool bottom_friction, double mu_b, double g, std::size_t n,
+                 bool hooke_history = false) {
   std::ofstream in(path);
   in.precision(17);
   in << "units lj\ndimension 2\natom_style sphere\natom_modify map array\nboundary p f p\n"
@@ -99,8 +105,9 @@ void write_input(const std::string& path, const std::string& data, double dt, lo
      << "read_data " << data << "\n";
   for (int t = 1; t <= 4; ++t) in << "set type " << t << " density/disc " << 4.0 / kPi << "\n";
   in << "group mobile type 1 2\ngroup intruders type 4\n"
-     << "pair_style granular\n"
-     << "pair_coeff * * hooke 1.0 1.0 tangential linear_history 1.0 1.0 0.2 damping velocity\n"
+     << (hooke_history ? "pair_style gran/hooke/history 1.0 1.0 2.0 2.0 0.2 1\npair_coeff * *\n"
+                       : "pair_style granular\npair_coeff * * hooke 1.0 1.0 tangential "
+                         "linear_history 1.0 1.0 0.2 damping velocity\n")
      << "neighbor 0.3 multi\nneigh_modify every 1 delay 0 check yes exclude type 3 3\n"
      << "timestep " << dt << "\n"
      << "fix integrate mobile nve/sphere disc\n"
@@ -248,6 +255,26 @@ int main(int argc, char** argv) {
         if (workers == 1) serial_ratio = median(ratios);
       }
     }
+  }
+  // The classic kernel, serial, bottom friction off and on.
+  for (bool friction : {false, true}) {
+    write_input(dir + "/in.paper", "paper.data", dt, steps, p.drag_force, friction, p.mu_bottom,
+                p.gravity, n, true);
+    DynamicsParams q = p;
+    q.bottom_friction = friction ? BottomFriction::NaiveSign : BottomFriction::Off;
+    q.threads = 1;
+    std::vector<double> ours, theirs, ratios;
+    Timing last_ours, last_theirs;
+    for (int k = 0; k < pairs; ++k) {
+      last_ours = run_granudrag(scene, q, start, steps);
+      last_theirs = run_lammps(dir, 1, scene.lx);
+      ours.push_back(double(n) * double(steps) / last_ours.seconds);
+      theirs.push_back(double(n) * double(steps) / last_theirs.seconds);
+      ratios.push_back(ours.back() / theirs.back());
+    }
+    std::printf("%-18s %-8s %14.4g %14.4g %8.2f %12.4f %12.4f   (LAMMPS gran/hooke/history)\n",
+                friction ? "on (sign law)" : "off", "1", median(ours), median(theirs),
+                median(ratios), last_ours.displacement, last_theirs.displacement);
   }
   std::printf(
       "with bottom friction: granudrag %.2fx LAMMPS serial; granudrag 2-thread speedup %.2fx\n",
