@@ -1,10 +1,12 @@
 #include "pipeline/store.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/file.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -52,11 +54,24 @@ ArtifactLock& ArtifactLock::operator=(ArtifactLock&& o) noexcept {
 
 // ---------------------------------------------------------------- files
 
+// Temporary names carry the host, the process and the thread, so writers on
+// different hosts of a shared cache never pick the same name:
+// `.tmp.<host>.<pid>.<thread>.<counter>`.
+static std::string host_name() {
+  char buf[256] = {0};
+  if (::gethostname(buf, sizeof buf - 1) != 0 || buf[0] == 0) return "host";
+  std::string h(buf);
+  for (char& c : h)
+    if (c == '.' || c == '/') c = '_';
+  return h;
+}
+
 static std::string unique_suffix() {
   static std::atomic<unsigned> counter{0};
+  static const std::string host = host_name();
   std::ostringstream s;
-  s << ".tmp." << ::getpid() << "." << std::hash<std::thread::id>{}(std::this_thread::get_id())
-    << "." << counter++;
+  s << ".tmp." << host << "." << ::getpid() << "."
+    << std::hash<std::thread::id>{}(std::this_thread::get_id()) << "." << counter++;
   return s.str();
 }
 
@@ -68,17 +83,24 @@ static void fsync_path(const fs::path& p, bool directory) {
 }
 
 // Temporary files of this key left by a writer that was killed between
-// writing and renaming (`<key>.h5.tmp.<pid>...`, `<key>.run.json.tmp...`).
-// Called by the one writer of the key, which holds its lock, so no live
-// writer can own them.
+// writing and renaming (`<key>.h5.tmp.<host>.<pid>...`). Only those of this
+// host whose process no longer exists are removed: a live writer's file
+// (another thread or process here, or a job on another host of a shared
+// cache, which holds no lock we could see) is never touched.
 static void remove_leftover_temporaries(const fs::path& dir, const std::string& key) {
+  static const std::string host = host_name();
+  const std::string mark = ".tmp." + host + ".";
   std::error_code ec;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
-    if (name.rfind(key, 0) == 0 && name.find(".tmp.") != std::string::npos) {
-      std::error_code rm;
-      fs::remove(it->path(), rm);
-    }
+    if (name.rfind(key, 0) != 0) continue;
+    const std::size_t at = name.find(mark);
+    if (at == std::string::npos) continue;
+    const long pid = std::strtol(name.c_str() + at + mark.size(), nullptr, 10);
+    if (pid <= 0 || pid == ::getpid()) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // still running
+    std::error_code rm;
+    fs::remove(it->path(), rm);
   }
 }
 

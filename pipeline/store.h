@@ -10,13 +10,17 @@
 //   tasks/<stage>/<id>.json   the last manifest computed for a task label,
 //                             so `status` can say what changed
 //
-// Writes go to a temporary file in the same folder, are fsync'ed and renamed
-// into place, so a reader never sees half a file and an interrupted run
-// leaves nothing behind but a stray temp file (removed on the next write).
-// Every artifact stores the SHA-256 of its own content; loading recomputes it,
-// and a file that fails to open or to match is reported, removed and treated
-// as missing, never read as valid. Two processes asking for one artifact
-// serialise on its lock file: the second waits, then finds it cached.
+// Writes go to a temporary file in the same folder (named with host, pid and
+// thread), are fsync'ed and renamed into place, so a reader never sees half a
+// file and an interrupted run leaves nothing behind but a stray temp file
+// (removed on the next write of that key, if its writer's process on this
+// host is gone). Every artifact stores the SHA-256 of its own content; loading
+// recomputes it, and a file that fails to open or to match is reported,
+// removed and treated as missing, never read as valid. Two local processes
+// asking for one artifact serialise on its lock file: the second waits, then
+// finds it cached. Across hosts of a shared cache (the slurm executor) no
+// lock is relied on: concurrent writers of one key write distinct temporary
+// files with identical content and each rename is atomic.
 #pragma once
 
 #include <filesystem>

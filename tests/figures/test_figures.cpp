@@ -4,11 +4,10 @@
 // marker colours where the markers must be).
 #include <gtest/gtest.h>
 
-#include "figure_test_support.h"
-
 #include <cmath>
 #include <memory>
 
+#include "figure_test_support.h"
 #include "figures/figure_stage.h"
 #include "figures/figures.h"
 #include "model/parameters.h"
@@ -59,9 +58,12 @@ io::ArtifactData steady(double F, double V, double err, const std::string& state
   d.set_attribute("state", state);
   // As the steady stage flags them: moving runs here converged, stuck ones
   // ended on the stuck rule, creeping ones on max_time.
-  d.set_attribute("quality", state == "moving" ? "steady" : state == "stuck" ? "stuck" : "max_time");
-  d.set_attribute("stop_reason",
-                  state == "moving" ? "converged" : state == "stuck" ? "stuck" : "max_time");
+  d.set_attribute("quality", state == "moving"  ? "steady"
+                             : state == "stuck" ? "stuck"
+                                                : "max_time");
+  d.set_attribute("stop_reason", state == "moving"  ? "converged"
+                                 : state == "stuck" ? "stuck"
+                                                    : "max_time");
   return d;
 }
 
@@ -98,7 +100,8 @@ io::ArtifactData fig2_input(const std::string& name) {
   ParsedPoint p = parse_point_name(name);
   const double F = p.get("drag.force", 0), Delta = p.get("scene.Delta", 20);
   if (p.get("scene.N_intruder", 2) == 1) return steady(F, 0.020, 0.001, "moving");
-  if (Delta == 15) return F < 0.03 ? steady(F, 1e-4, 5e-5, "stuck") : steady(F, 0.010, 0.001, "moving");
+  if (Delta == 15)
+    return F < 0.03 ? steady(F, 1e-4, 5e-5, "stuck") : steady(F, 0.010, 0.001, "moving");
   return F < 0.03 ? steady(F, 0.002, 0.0015, "creeping") : steady(F, 0.012, 0.001, "moving");
 }
 
@@ -199,7 +202,9 @@ TEST(Figures, Fig2TableOrdersSeriesFlagsStuckAndFitsEq4) {
       EXPECT_EQ(t["steady"].values[i], 0.0);
       EXPECT_EQ(t["max_time"].values[i], 0.0);
     }
-    if (t["state"].values[i] == 1) EXPECT_EQ(t["max_time"].values[i], 1.0);
+    if (t["state"].values[i] == 1) {
+      EXPECT_EQ(t["max_time"].values[i], 1.0);
+    }
   }
 }
 

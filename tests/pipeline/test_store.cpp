@@ -81,12 +81,30 @@ TEST(Store, AnInterruptedWriteLeavesNoArtifact) {
   std::ofstream(dir.path / "demo" / (m.key() + ".h5.tmp.999.1.0")) << "\x89HDF\r\n partial";
   EXPECT_EQ(store.check("demo", m.key()), pipeline::ArtifactState::Missing);
   EXPECT_FALSE(store.load("demo", m.key()));
-  // Writing the task again clears what the killed writer left, and only that.
+  // Writing the task again clears what a dead writer of this host left, and
+  // only that: not a live process's temporary, not another key's, not another
+  // host's (a job on a shared cache holds no lock this host could see).
+  char buf[256] = {0};
+  ::gethostname(buf, sizeof buf - 1);
+  std::string host(buf);
+  for (char& c : host)
+    if (c == '.' || c == '/') c = '_';
+  const pid_t dead = ::fork();
+  if (dead == 0) std::_Exit(0);
+  ::waitpid(dead, nullptr, 0);
+  const std::string d = std::to_string(dead), live = std::to_string(::getppid());
+  const fs::path of_dead = dir.path / "demo" / (m.key() + ".h5.tmp." + host + "." + d + ".1.0");
+  const fs::path of_live = dir.path / "demo" / (m.key() + ".h5.tmp." + host + "." + live + ".1.0");
+  const fs::path elsewhere = dir.path / "demo" / (m.key() + ".h5.tmp.otherhost." + d + ".1.0");
   auto other = manifest_for(0.7);
-  std::ofstream(dir.path / "demo" / (other.key() + ".h5.tmp.998.1.0")) << "partial";
+  const fs::path other_key =
+      dir.path / "demo" / (other.key() + ".h5.tmp." + host + "." + d + ".1.0");
+  for (const auto& p : {of_dead, of_live, elsewhere, other_key}) std::ofstream(p) << "partial";
   store.save(m, "demo", payload(1.0), {});
-  EXPECT_FALSE(fs::exists(dir.path / "demo" / (m.key() + ".h5.tmp.999.1.0")));
-  EXPECT_TRUE(fs::exists(dir.path / "demo" / (other.key() + ".h5.tmp.998.1.0")));
+  EXPECT_FALSE(fs::exists(of_dead));
+  EXPECT_TRUE(fs::exists(of_live));
+  EXPECT_TRUE(fs::exists(elsewhere));
+  EXPECT_TRUE(fs::exists(other_key));
   EXPECT_TRUE(store.load("demo", m.key()));
 }
 
