@@ -34,6 +34,17 @@ ga::AiryCoefficients random_X(unsigned seed, double rho0, bool balanced) {
   return X;
 }
 
+// The fit of X's own surface stress, projected exactly onto its Fourier modes.
+ga::AiryFitResult fit_own_surface_stress(const ga::AiryCoefficients& X, const ga::Bipolar& g) {
+  const auto comp = [&](int c) {
+    return ga::fourier_project([&](double t) {
+      const ga::BipolarStress s = ga::airy_stress_bipolar(X, g.a(), g.rho0(), t);
+      return c == 0 ? s.rr : (c == 1 ? s.rt : s.tt);
+    });
+  };
+  return ga::airy_fit(g, comp(0), comp(1), comp(2));
+}
+
 ga::FourierSeries random_series(unsigned seed, int order) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -205,13 +216,7 @@ TEST(AiryFit, RecoversKnownXFromSyntheticSurfaceData) {
     const ga::Bipolar g(Delta, 10.0);
     for (bool balanced : {true, false}) {
       const ga::AiryCoefficients X = random_X(100 + k, g.rho0(), balanced);
-      const auto comp = [&](int c) {
-        return ga::fourier_project([&](double t) {
-          const ga::BipolarStress s = ga::airy_stress_bipolar(X, g.a(), g.rho0(), t);
-          return c == 0 ? s.rr : (c == 1 ? s.rt : s.tt);
-        });
-      };
-      const ga::AiryFitResult r = ga::airy_fit(g, comp(0), comp(1), comp(2));
+      const ga::AiryFitResult r = fit_own_surface_stress(X, g);
       const double err = (r.X - X).norm() / X.norm();
       EXPECT_LT(err, balanced ? 1e-12 : bound_unbalanced[k])
           << "Delta " << Delta << " balanced " << balanced;
@@ -314,13 +319,7 @@ TEST(AiryFit, ExtremeGapsStaySolvableAfterScaling) {
   for (double Delta : {10.5, 11.0, 12.0, 40.0, 60.0}) {
     const ga::Bipolar g(Delta, 10.0);
     const ga::AiryCoefficients X = random_X(300, g.rho0(), true);
-    const auto comp = [&](int c) {
-      return ga::fourier_project([&](double t) {
-        const ga::BipolarStress s = ga::airy_stress_bipolar(X, g.a(), g.rho0(), t);
-        return c == 0 ? s.rr : (c == 1 ? s.rt : s.tt);
-      });
-    };
-    const ga::AiryFitResult r = ga::airy_fit(g, comp(0), comp(1), comp(2));
+    const ga::AiryFitResult r = fit_own_surface_stress(X, g);
     const double err = (r.X - X).norm() / X.norm();
     std::printf("Delta/D = %.2f (rho0 = %.3f): cond %.3g, scaled %.3g, rank %d, X error %.2e\n",
                 Delta / 10.0, g.rho0(), r.cond, r.cond_scaled, r.rank, err);

@@ -76,10 +76,11 @@ Result run(const Workspace& w, const std::string& config, const std::string& ext
                    w.out.string() + " " + extra);
 }
 
-// Labels of the tasks the run says it computed ("label: computed path (t s)").
-std::set<std::string> computed(const std::string& output) {
+// Labels of the tasks the run reports as `word` ("label: computed path (t s)",
+// "label: cached  path").
+std::set<std::string> labels(const std::string& output, const std::string& word) {
   std::set<std::string> out;
-  static const std::regex line(R"(^(\S+): computed )");
+  const std::regex line("^(\\S+): " + word + " ");
   std::istringstream in(output);
   std::string s;
   std::smatch m;
@@ -87,16 +88,11 @@ std::set<std::string> computed(const std::string& output) {
     if (std::regex_search(s, m, line)) out.insert(m[1].str());
   return out;
 }
-
+std::set<std::string> computed(const std::string& output) {
+  return labels(output, "computed");
+}
 std::set<std::string> cached(const std::string& output) {
-  std::set<std::string> out;
-  static const std::regex line(R"(^(\S+): cached )");
-  std::istringstream in(output);
-  std::string s;
-  std::smatch m;
-  while (std::getline(in, s))
-    if (std::regex_search(s, m, line)) out.insert(m[1].str());
-  return out;
+  return labels(output, "cached");
 }
 
 std::string show(const std::set<std::string>& s) {
