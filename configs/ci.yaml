@@ -40,6 +40,19 @@ experiments:
         max_probes: 4
     grid:
       bottom.mu_b: [0.2]
+  yield_seeds:            # one packing here: the same task as fig4_yield's mu_b = 0.2 search
+    target: yield
+    fixed:
+      scene:
+        Delta: 15.0
+      drag:
+        min_time: 1000.0
+        max_time: 4000.0
+      yield:
+        relative_width: 0.5
+        max_probes: 4
+    grid:
+      pack.seed: [1]
   figA1_three:
     target: steady
     fixed:

@@ -99,6 +99,17 @@ experiments:
         max_time: 8000.0
     grid:
       bottom.mu_b: [0.05, 0.1, 0.2, 0.3, 0.4, 0.5]
+  yield_seeds:
+    description: "F_Y at mu_b = 0.2, Delta = 15d over packings: the spread behind Fig. 4's point"
+    target: yield
+    fixed:
+      scene:
+        Delta: 15.0
+      drag:                # as fig4_yield, so seed 1 is its mu_b = 0.2 search
+        min_time: 4000.0
+        max_time: 8000.0
+    grid:
+      pack.seed: [1, 2, 3, 4]
   figA1_three:
     description: "Fig. A.1: two against three intruders at Delta = 20d, phi = 0.80"
     target: steady
