@@ -438,7 +438,9 @@ class ReportBuilder {
         "F_hi] of the search (largest force at which the pair was stuck, smallest at which it "
         "moved, one packing) and its midpoint F_Y; F_Y/(mu_b m g) divides both by mu_b g "
         "(m = 1, the small-disk mass). \"Nearly constant\" agrees when one value lies in every "
-        "bracket. Compute time: the search's probes (replayed from the cache) and their "
+        "bracket. Over packings (yield_seeds: the same search for pack.seed 1, 2, ...): mean "
+        "of the midpoints ± its standard error, the interval used for the verdict ± 2 standard "
+        "errors. Compute time: the search's probes (replayed from the cache) and their "
         "upstream.");
     const std::vector<const Task*> tasks = experiment("fig4_yield", "yield");
     std::vector<YieldPoint> points;
@@ -477,6 +479,43 @@ class ReportBuilder {
       fy.verdict =
           numeric_verdict(at_paper->F_Y, at_paper->F_lo, at_paper->F_hi, kPaperYieldForce, 0.05e-2);
       fy.cost = compute_cost({at_paper->task}, store_);
+    }
+
+    // F_Y over packings: the yield_seeds experiment (mu_b = 0.2, one search per pack.seed).
+    {
+      ReportRow& sp = add("yield.F_Y_seeds", "F_Y over packings at μ_b = 0.2, Δ = 15d (k_n d)",
+                          "≃ 1.8e-2 (Sec. 3.1; one value)", kPaperYieldForce, n);
+      const std::vector<const Task*> seeds = experiment("yield_seeds", "yield");
+      std::vector<double> f;
+      std::vector<const Task*> used;
+      for (const Task* t : seeds)
+        if (auto p = yield_point(t); p && std::isfinite(p->F_Y)) {
+          f.push_back(p->F_Y);
+          used.push_back(t);
+        }
+      if (seeds.empty()) {
+        sp.verdict = "not computed (the config has no yield_seeds experiment)";
+      } else if (f.size() < 2) {
+        sp.verdict = not_computed(std::to_string(f.size()) + " of " + std::to_string(seeds.size()) +
+                                  " packings cached");
+      } else {
+        double mean = 0.0;
+        for (double v : f) mean += v / double(f.size());
+        double var = 0.0;
+        for (double v : f) var += (v - mean) * (v - mean) / double(f.size() - 1);
+        const double sd = std::sqrt(var), se = sd / std::sqrt(double(f.size()));
+        const auto [lo, hi] = std::minmax_element(f.begin(), f.end());
+        sp.ours = sig(mean, 3) + " ± " + sig(se, 2) + " (standard error; sample sd " + sig(sd, 2) +
+                  ", range " + bracket_text(*lo, *hi, 3) + ", " + std::to_string(f.size()) +
+                  " packings" +
+                  (f.size() < seeds.size() ? " of " + std::to_string(seeds.size()) : "") + ")";
+        sp.ours_value = mean;
+        sp.ours_lo = mean - 2.0 * se;
+        sp.ours_hi = mean + 2.0 * se;
+        sp.verdict =
+            numeric_verdict(mean, mean - 2.0 * se, mean + 2.0 * se, kPaperYieldForce, 0.05e-2);
+        sp.cost = compute_cost(used, store_);
+      }
     }
 
     // F_Y / (mu_b m g) at every mu_b.

@@ -359,5 +359,61 @@ TEST(ReportCli, UsageAndConfigErrorsExitTwo) {
   EXPECT_FALSE(std::filesystem::exists(dir.path / "out" / "reproduction.md"));
 }
 
+// F_Y over packings: the yield_seeds experiment, one search per pack.seed;
+// mean of the midpoints, its standard error, the range.
+TEST(ReportSeeds, YieldForceOverPackingsWithItsSpread) {
+  TempDir dir;
+  ArtifactStore store{dir.path};
+  const std::string text = std::string("extends: ") + GRANUDRAG_SOURCE_DIR +
+                           "/configs/ci.yaml\n"
+                           "experiments:\n"
+                           "  yield_seeds:\n"
+                           "    target: yield\n"
+                           "    fixed:\n"
+                           "      scene:\n"
+                           "        Delta: 15.0\n"
+                           "      drag:\n"
+                           "        min_time: 1000.0\n"
+                           "        max_time: 4000.0\n"
+                           "      yield:\n"
+                           "        relative_width: 0.5\n"
+                           "        max_probes: 4\n"
+                           "    grid:\n"
+                           "      pack.seed: [1, 2, 3]\n";
+  const std::string path = (dir.path / "seeds.yaml").string();
+  std::ofstream(path) << text;
+  const io::Config cfg = io::load_config(path, model::paper_schema());
+  TaskGraph g = TaskGraph::build(cfg, {});
+  const double midpoints[3] = {0.019, 0.020, 0.022};
+  int saved = 0;
+  for (const auto& t : g.tasks()) {
+    if (t->stage->name() != "yield" || t->config.real("scene.Delta") != 15.0) continue;
+    const std::int64_t seed = t->config.integer("pack.seed");
+    if (seed < 1 || seed > 3) continue;
+    const double f = midpoints[seed - 1];
+    io::ArtifactData y;
+    y.put("probe_force", {f - 0.001, f + 0.001}, "k_n d", "");
+    y.put_scalar_int("probes_creeping_on_max_time", 0, "1", "");
+    y.set_attribute("status", "done");
+    y.put_scalar("F_lo", f - 0.001, "k_n d", "");
+    y.put_scalar("F_hi", f + 0.001, "k_n d", "");
+    y.put_scalar("F_Y", f, "k_n d", "");
+    y.put_scalar("F_Y_over_mu_b_m_g", f / 2e-5, "1", "");
+    save(store, *t, std::move(y), 1.0);
+    ++saved;
+  }
+  ASSERT_EQ(saved, 3);
+  const Report r = make_report(cfg, path, store);
+  const ReportRow& s = row(r, "yield.F_Y_seeds");
+  const double mean = (0.019 + 0.020 + 0.022) / 3.0;
+  const double sd = std::sqrt(
+      (std::pow(0.019 - mean, 2) + std::pow(0.020 - mean, 2) + std::pow(0.022 - mean, 2)) / 2.0);
+  EXPECT_NEAR(s.ours_value, mean, 1e-15);
+  EXPECT_NEAR(s.ours_hi - s.ours_value, 2.0 * sd / std::sqrt(3.0), 1e-15);
+  EXPECT_TRUE(contains(s.ours, "range [0.019, 0.022], 3 packings")) << s.ours;
+  // 1.8e-2 lies below mean - 2 se = 0.0186.
+  EXPECT_TRUE(contains(s.verdict, "differs by +13%")) << s.verdict;
+}
+
 }  // namespace
 }  // namespace granudrag::pipeline
