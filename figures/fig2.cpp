@@ -4,9 +4,12 @@
 // Inputs: every `steady` point of the experiments fig2_delta, fig2_phi and
 // fig2_single. Moving and creeping runs are open markers with +-1 standard
 // error bars; stuck runs are filled markers at V* = 0 (log axes: filled down
-// triangles on the bottom edge). The line is Eq. (4) with F_Y from
-// fig2.eq4_F_Y, or, when that is 0, the least-squares F_Y of the moving
-// single-intruder points for the Eq. (4) coefficient (the mean of F - c V^2).
+// triangles on the bottom edge). The line is Eq. (4), F = F_Y + c V^2 with
+// c from the equation, and F_Y from fig2.eq4_F_Y or, when that is 0, the
+// single intruder's own yield force: the midpoint between its largest stuck
+// force and its smallest moving one above it, when the sweep has both;
+// otherwise the least-squares F_Y of its moving points (the mean of
+// F - c V^2).
 #include <cmath>
 
 #include "figures/figures.h"
@@ -23,7 +26,7 @@ const std::vector<std::string> kExperiments = {"fig2_delta", "fig2_phi", "fig2_s
 class Fig2Stage final : public FigureStage {
  public:
   std::string name() const override { return "fig2"; }
-  int version() const override { return 3; }
+  int version() const override { return 4; }
   std::string description() const override {
     return "Fig. 2: V* against F*_drag for several Delta and phi, Eq. (4) for one intruder";
   }
@@ -75,6 +78,19 @@ class Fig2Stage final : public FigureStage {
     std::string F_Y_source = "key fig2.eq4_F_Y";
     int n_fit = 0;
     if (!(F_Y > 0)) {
+      double stuck = -INFINITY, moving = INFINITY;
+      for (const auto& p : data.points)
+        if (p.n_intruder == 1 && p.state == 0) stuck = std::max(stuck, p.force);
+      for (const auto& p : data.points)
+        if (p.n_intruder == 1 && p.state != 0 && p.force > stuck)
+          moving = std::min(moving, p.force);
+      if (std::isfinite(stuck) && std::isfinite(moving)) {
+        F_Y = 0.5 * (stuck + moving);
+        F_Y_source =
+            "single intruder's bracket (" + number_text(stuck) + ", " + number_text(moving) + "]";
+      }
+    }
+    if (!(F_Y > 0)) {
       double sum = 0.0;
       for (const auto& p : data.points)
         if (p.n_intruder == 1 && p.state != 0) {
@@ -94,15 +110,15 @@ class Fig2Stage final : public FigureStage {
       out.extra.put("eq4/V", curve->V, "d/sqrt(m/k_n)", "Eq. (4) line: steady speed");
     }
     out.extra.put_scalar("eq4/F_Y", F_Y, "k_n d", "F_Y of the Eq. (4) line (" + F_Y_source + ")");
-    out.extra.put_scalar("eq4/coefficient", c, "k_n d / (d/sqrt(m/k_n))^2",
-                         "c in F = F_Y + c V^2");
+    out.extra.put_scalar("eq4/coefficient", c, "k_n d / (d/sqrt(m/k_n))^2", "c in F = F_Y + c V^2");
     out.extra.put_scalar("eq4/e_n", law.e_n, "1", "normal restitution (small-small pair)");
     out.extra.put_scalar("eq4/e_t", law.e_t, "1", "tangential restitution, same formula");
     out.extra.put_scalar("eq4/m", law.mass(), "m", "m in Mm/(M+m)");
     out.extra.set_attribute("eq4_F_Y_source", F_Y_source);
 
     Canvas canvas(page.width_in, ctx.real("fig2.height"), page.dpi);
-    PlotFrame frame = draw_fv(canvas, canvas.bounds().inset(3.0), data, curve, ctx.string("fig2.axes") == "log");
+    PlotFrame frame =
+        draw_fv(canvas, canvas.bounds().inset(3.0), data, curve, ctx.string("fig2.axes") == "log");
     frame.store(out.extra, "fv");
     out.png = png_bytes(canvas);
     out.summary = {{"points", data.points.size()},
@@ -114,10 +130,13 @@ class Fig2Stage final : public FigureStage {
 
  protected:
   std::vector<std::string> figure_keys() const override {
-    return {"fig2.height",  "fig2.axes",        "fig2.eq4_mass",  "fig2.eq4_F_Y",
-            "scene.Delta",  "scene.phi",        "scene.N_intruder", "scene.D",
-            "scene.size_ratio", "scene.intruder_density", "contact.k_n", "contact.eta_n",
-            "contact.k_t",  "contact.eta_t"};
+    return {"fig2.height",      "fig2.axes",
+            "fig2.eq4_mass",    "fig2.eq4_F_Y",
+            "scene.Delta",      "scene.phi",
+            "scene.N_intruder", "scene.D",
+            "scene.size_ratio", "scene.intruder_density",
+            "contact.k_n",      "contact.eta_n",
+            "contact.k_t",      "contact.eta_t"};
   }
 };
 

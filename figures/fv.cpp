@@ -11,10 +11,13 @@ using namespace render;
 
 FvData collect_fv(const pipeline::StageContext& ctx, const std::vector<SweepPoint>& inputs,
                   const FvDefaults& defaults, const std::function<Marker(int, int)>& style) {
+  // Series order: two intruders at the base phi by Delta, then the other
+  // phis, then three intruders, then one.
   struct Key {
     int order;  // 0: two intruders, 1: three, 2: one
+    bool other_phi;
     double phi, delta;
-    auto tie() const { return std::tie(order, phi, delta); }
+    auto tie() const { return std::tie(order, other_phi, phi, delta); }
     bool operator<(const Key& o) const { return tie() < o.tie(); }
   };
   std::map<Key, std::vector<FvPoint>> groups;
@@ -36,7 +39,7 @@ FvData collect_fv(const pipeline::StageContext& ctx, const std::vector<SweepPoin
     Key k{pt.n_intruder == 2   ? 0
           : pt.n_intruder == 3 ? 1
                                : 2,
-          pt.phi, pt.n_intruder > 1 ? pt.delta : 0.0};
+          pt.phi != defaults.phi, pt.phi, pt.n_intruder > 1 ? pt.delta : 0.0};
     if (!seen.emplace(std::make_tuple(k, pt.force), true).second) continue;
     groups[k].push_back(pt);
   }
@@ -180,8 +183,8 @@ PlotFrame draw_fv(Canvas& canvas, const Rect& area, const FvData& data,
   }
 
   // Stuck points of several series at one force would hide each other at
-  // V* = 0: they are spread horizontally, in series order, by 1.2% of the
-  // axis (a factor 1.02 on log axes). The table keeps the true forces.
+  // V* = 0: they are spread horizontally, in series order, by 0.7% of the
+  // axis (a factor 1.012 on log axes). The table keeps the true forces.
   std::map<double, std::vector<int>> stuck_at;  // force -> series stuck there
   for (const auto& pt : data.points)
     if (pt.state == 0 || (log_axes && !(pt.v > 0))) {
@@ -193,7 +196,7 @@ PlotFrame draw_fv(Canvas& canvas, const Rect& area, const FvData& data,
     const auto& v = stuck_at[force];
     const auto k = std::find(v.begin(), v.end(), series) - v.begin();
     const double shift = double(k) - 0.5 * double(v.size() - 1);
-    return log_axes ? force * std::pow(1.02, shift) : force + shift * 0.012 * (x_hi - x_lo);
+    return log_axes ? force * std::pow(1.012, shift) : force + shift * 0.007 * (x_hi - x_lo);
   };
 
   bool any_stuck = false;
