@@ -15,8 +15,12 @@ add_dependencies(granudrag_slurm_tests granudrag)
 
 add_test(NAME slurm_cluster_start
   COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm-test-cluster.sh start ${GRANUDRAG_SLURM_CLUSTER_DIR})
+# Slurm.CiProfileIsBitIdenticalToTheLocalRun compares with the paper tier's
+# local ci-profile cache: the cluster start requires that fixture, so every
+# slurm test runs after it.
 set_tests_properties(slurm_cluster_start PROPERTIES
-  FIXTURES_SETUP slurm_cluster RESOURCE_LOCK slurm_cluster LABELS slurm TIMEOUT 300)
+  FIXTURES_SETUP slurm_cluster FIXTURES_REQUIRED ci_profile RESOURCE_LOCK slurm_cluster
+  LABELS slurm TIMEOUT 300)
 add_test(NAME slurm_cluster_stop
   COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm-test-cluster.sh stop ${GRANUDRAG_SLURM_CLUSTER_DIR})
 set_tests_properties(slurm_cluster_stop PROPERTIES
@@ -25,4 +29,4 @@ set_tests_properties(slurm_cluster_stop PROPERTIES
 gtest_discover_tests(granudrag_slurm_tests
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   DISCOVERY_TIMEOUT 60
-  PROPERTIES LABELS slurm FIXTURES_REQUIRED slurm_cluster RESOURCE_LOCK slurm_cluster TIMEOUT 300)
+  PROPERTIES LABELS slurm FIXTURES_REQUIRED slurm_cluster RESOURCE_LOCK slurm_cluster TIMEOUT 600)

@@ -231,6 +231,30 @@ TEST_F(Slurm, SameArtifactsAsALocalRun) {
   EXPECT_EQ(count_of(again.output, "submitted as SLURM job"), 0) << again.output;
 }
 
+// The whole ci profile (43 tasks: packings, drag runs, a yield search, the
+// stress fit and every figure) through SLURM gives the same artifacts, key
+// for key and byte for byte, as the local run the paper tier makes
+// (paper.ci_profile, a fixture of this test too).
+TEST_F(Slurm, CiProfileIsBitIdenticalToTheLocalRun) {
+  const fs::path local_cache = fs::path(GRANUDRAG_BINARY_DIR) / "ci-profile" / "cache";
+  const std::string ci = std::string(GRANUDRAG_SOURCE_DIR) + "/configs/ci.yaml";
+  const auto t0 = std::chrono::steady_clock::now();
+  Result r = run_granudrag("run " + ci + " --cache " + cache.string() + " --out " +
+                           (dir.path / "out").string() +
+                           " --executor slurm --max-jobs 2 --poll-interval 0.5");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "43 task(s): 43 computed, 0 cached")) << r.output;
+  std::printf("ci profile through SLURM (2 jobs at a time): %.1f s\n", seconds_since(t0));
+  // The 43 tasks and the yield search's probes (drag and steady artifacts).
+  const auto ours = artifacts(cache);
+  ASSERT_GT(ours.size(), 43u);
+  for (const auto& [name, bytes] : ours) {
+    const fs::path theirs = local_cache / name;
+    ASSERT_TRUE(fs::exists(theirs)) << name << " is not in the local ci-profile cache";
+    EXPECT_TRUE(bytes == slurp(theirs)) << name << " differs between SLURM and the local run";
+  }
+}
+
 TEST_F(Slurm, FailedJobIsReportedWithItsIdAndLogAndBlocksItsDependents) {
   // A drag force this large throws in the drag stage at run time (the
   // overlap watchdog): the failure comes from the job itself.
