@@ -47,7 +47,8 @@ int cmd_run(const Common& c, const std::vector<std::string>& targets, int jobs,
             const std::vector<std::string>& force, int threads, const ExecutorChoice& executor) {
   io::Config config = io::load_config(c.config, model::paper_schema());
   for (const auto& f : force)
-    if (!pipeline::find_stage(f)) throw pipeline::UnknownTarget("--force: unknown stage '" + f + "'");
+    if (!pipeline::find_stage(f))
+      throw pipeline::UnknownTarget("--force: unknown stage '" + f + "'");
   pipeline::TaskGraph graph = pipeline::TaskGraph::build(config, targets);
   pipeline::ArtifactStore store(pipeline::ArtifactStore::default_root(c.cache));
   pipeline::RunOptions opt;
@@ -74,8 +75,8 @@ int cmd_run(const Common& c, const std::vector<std::string>& targets, int jobs,
     pipeline::ProgressBoard board(std::cerr, pipeline::ProgressBoard::terminal_is_live());
     s = pipeline::run_graph(graph, store, opt, board, *exec);
   }
-  std::cout << "granudrag: " << graph.tasks().size() << " task(s): " << s.computed
-            << " computed, " << s.cached << " cached";
+  std::cout << "granudrag: " << graph.tasks().size() << " task(s): " << s.computed << " computed, "
+            << s.cached << " cached";
   if (s.failed) std::cout << ", " << s.failed << " failed";
   if (s.skipped) std::cout << ", " << s.skipped << " skipped";
   std::cout << " (cache " << store.root().string() << ")\n";
@@ -172,16 +173,16 @@ int cmd_show(const Common& c, const std::string& what, bool as_json) {
   nlohmann::json summary = attr(pipeline::kAttrSummary).empty()
                                ? nlohmann::json::object()
                                : nlohmann::json::parse(attr(pipeline::kAttrSummary));
-  bool intact = data.has_attribute(pipeline::kAttrContentHash) &&
-                data.content_hash(pipeline::kAttrContentHash) ==
-                    data.attribute(pipeline::kAttrContentHash);
+  bool intact =
+      data.has_attribute(pipeline::kAttrContentHash) &&
+      data.content_hash(pipeline::kAttrContentHash) == data.attribute(pipeline::kAttrContentHash);
   nlohmann::json datasets = nlohmann::json::object();
   for (const auto& [name, d] : data.datasets()) {
     nlohmann::json shape = d.shape;
     datasets[name] = {{"shape", shape}, {"unit", d.unit}, {"description", d.description}};
     if (d.size() == 1 && d.kind != io::Dataset::Kind::Bytes)
-      datasets[name]["value"] =
-          d.kind == io::Dataset::Kind::Float64 ? nlohmann::json(d.f64[0]) : nlohmann::json(d.i64[0]);
+      datasets[name]["value"] = d.kind == io::Dataset::Kind::Float64 ? nlohmann::json(d.f64[0])
+                                                                     : nlohmann::json(d.i64[0]);
   }
   nlohmann::json out = {{"path", path->string()},
                         {"key", attr(pipeline::kAttrKey)},
@@ -199,10 +200,11 @@ int cmd_show(const Common& c, const std::string& what, bool as_json) {
             << "key       " << attr(pipeline::kAttrKey) << "\n"
             << "content   " << (intact ? "intact (SHA-256 matches)" : "DAMAGED") << "\n";
   if (manifest.is_object()) {
-    std::cout << "stage     " << manifest["stage"].get<std::string>() << " v"
-              << manifest["version"] << "\n";
+    std::cout << "stage     " << manifest["stage"].get<std::string>() << " v" << manifest["version"]
+              << "\n";
     std::cout << "params\n";
-    for (const auto& [k, v] : manifest["params"].items()) std::cout << "  " << k << " = " << v.dump() << "\n";
+    for (const auto& [k, v] : manifest["params"].items())
+      std::cout << "  " << k << " = " << v.dump() << "\n";
     if (!manifest["upstream"].empty()) {
       std::cout << "upstream\n";
       for (const auto& [k, v] : manifest["upstream"].items())
@@ -222,10 +224,32 @@ int cmd_show(const Common& c, const std::string& what, bool as_json) {
 
 // Writes <out>/reproduction.md and <out>/reproduction.csv from the cached
 // artifacts of the config; runs no stage (pipeline/report.h).
-int cmd_report(const Common& c) {
+int cmd_report(const Common& c, const std::vector<std::string>& only) {
   io::Config config = io::load_config(c.config, model::paper_schema());
   pipeline::ArtifactStore store(pipeline::ArtifactStore::default_root(c.cache));
   pipeline::Report report = pipeline::make_report(config, c.config, store);
+  if (!only.empty()) {
+    // One number (or a family: an id prefix such as "yield.ratio") on stdout.
+    int shown = 0;
+    for (const auto& r : report.rows)
+      for (const auto& id : only)
+        if (r.id.rfind(id, 0) == 0) {
+          std::cout << r.id << ": " << r.quantity << "\n  paper:   " << r.paper
+                    << "\n  ours:    " << (r.ours.empty() ? "-" : r.ours)
+                    << "\n  verdict: " << r.verdict << "\n";
+          ++shown;
+          break;
+        }
+    if (shown == 0) {
+      std::cerr << "granudrag: no number matches";
+      for (const auto& id : only) std::cerr << " '" << id << "'";
+      std::cerr << "; the numbers are:";
+      for (const auto& r : report.rows) std::cerr << " " << r.id;
+      std::cerr << "\n";
+      return kExitUsage;
+    }
+    return kExitOk;
+  }
   const fs::path out(c.out);
   fs::create_directories(out);
   pipeline::write_file_atomically(out / "reproduction.md", pipeline::report_markdown(report));
@@ -247,7 +271,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   Common common;
 
-  auto* run = app.add_subcommand("run", "compute the targets of a config (cached stages are skipped)");
+  auto* run =
+      app.add_subcommand("run", "compute the targets of a config (cached stages are skipped)");
   std::vector<std::string> targets, force;
   int jobs = 1, threads = 0;
   run->add_option("config", common.config, "configuration file (YAML)")->required();
@@ -285,12 +310,14 @@ int main(int argc, char** argv) {
   run_task->add_option("--cache", common.cache, "cache folder");
   run_task->add_flag("--force", task_force, "recompute even if cached");
 
-  auto* status = app.add_subcommand("status", "list every task as cached, missing, stale or corrupt, and why");
+  auto* status =
+      app.add_subcommand("status", "list every task as cached, missing, stale or corrupt, and why");
   status->add_option("config", common.config, "configuration file (YAML)")->required();
   status->add_option("--target", targets, "stage to report (repeatable; default: all)");
   status->add_option("--cache", common.cache, "cache folder (default $GRANUDRAG_CACHE or ./cache)");
 
-  auto* show = app.add_subcommand("show", "print the manifest and headline results of one artifact");
+  auto* show =
+      app.add_subcommand("show", "print the manifest and headline results of one artifact");
   std::string artifact;
   bool as_json = false;
   show->add_option("artifact", artifact, "artifact path, or key / key prefix")->required();
@@ -303,6 +330,10 @@ int main(int argc, char** argv) {
   report->add_option("--cache", common.cache, "cache folder (default $GRANUDRAG_CACHE or ./cache)");
   report->add_option("--out", common.out,
                      "folder for reproduction.md and reproduction.csv (default ./out)");
+  std::vector<std::string> report_only;
+  report->add_option("--only", report_only,
+                     "print only the numbers whose id starts with this (e.g. yield.F_Y; "
+                     "repeatable) instead of writing the files");
 
   try {
     app.parse(argc, argv);
@@ -316,7 +347,7 @@ int main(int argc, char** argv) {
     if (run_task->parsed()) return cmd_run_task(common, targets, task_key, threads, task_force);
     if (status->parsed()) return cmd_status(common, targets);
     if (show->parsed()) return cmd_show(common, artifact, as_json);
-    if (report->parsed()) return cmd_report(common);
+    if (report->parsed()) return cmd_report(common, report_only);
   } catch (const io::ConfigError& e) {
     std::cerr << "granudrag: configuration error:\n" << e.what() << "\n";
     return kExitUsage;

@@ -347,6 +347,27 @@ TEST(ReportCli, WritesBothFilesFromAnEmptyCache) {
   EXPECT_FALSE(std::filesystem::exists(dir.path / "cache" / "size"));  // nothing computed
 }
 
+// One number on stdout (make number-<id>); an unknown id lists the ids.
+TEST(ReportCli, OnlyPrintsOneNumberOrListsTheIds) {
+  TempDir dir;
+  const std::string ci = std::string(GRANUDRAG_SOURCE_DIR) + "/configs/ci.yaml";
+  const std::string cache = " --cache " + (dir.path / "cache").string();
+  const Result one = granudrag("report " + ci + cache + " --only contact.e_n");
+  ASSERT_EQ(one.code, 0) << one.output;
+  EXPECT_EQ(one.output.rfind("contact.e_n: e_n, small", 0), 0u) << one.output;
+  EXPECT_TRUE(contains(one.output, "ours:    0.0427")) << one.output;
+  EXPECT_FALSE(contains(one.output, "size.L")) << one.output;
+  const Result family = granudrag("report " + ci + cache + " --only size.");
+  EXPECT_EQ(family.code, 0);
+  EXPECT_TRUE(contains(family.output, "size.Lx:") && contains(family.output, "size.N_wall:"))
+      << family.output;
+  const Result none = granudrag("report " + ci + cache + " --only nope");
+  EXPECT_EQ(none.code, 2);
+  EXPECT_TRUE(contains(none.output, "no number matches 'nope'") &&
+              contains(none.output, " yield.F_Y "))
+      << none.output;
+}
+
 TEST(ReportCli, UsageAndConfigErrorsExitTwo) {
   TempDir dir;
   EXPECT_EQ(granudrag("report").code, 2);
