@@ -33,22 +33,19 @@ double series_value(const std::vector<double>& c, const std::vector<double>& s, 
   return v;
 }
 
-class Fig5Stage final : public FigureStage {
+class Fig5Stage final : public StressFigureStage {
  public:
+  Fig5Stage() : StressFigureStage(kNeedFit | kNeedStress) {}
   std::string name() const override { return "fig5"; }
   int version() const override { return 1; }
   std::string description() const override {
     return "Fig. 5: surface stresses of the upper intruder against vartheta with their order-8 "
            "Fourier series";
   }
-  std::vector<std::string> upstream() const override { return {"fit", "stress"}; }
-  std::vector<pipeline::StageInput> figure_inputs(const io::Config& config) const override {
-    return stress_figure_inputs(config, kNeedFit | kNeedStress);
-  }
 
   FigureOutput make(const pipeline::StageContext& ctx) const override {
     const PageStyle page = page_style(ctx);
-    const StressArtifacts in = stress_artifacts(ctx, kNeedFit | kNeedStress, name());
+    const StressArtifacts in = artifacts(ctx);
     const io::ArtifactData& st = *in.stress;
     const io::ArtifactData& fit = *in.fit;
     const double unit = stress_unit(st), scale = 1.0 / unit;

@@ -40,21 +40,18 @@ Coefficient coefficient(int i) {  // i = 1..35
   return {4, i - 27, "B\\prime_{" + std::to_string(i - 27) + "}"};
 }
 
-class Fig6Stage final : public FigureStage {
+class Fig6Stage final : public StressFigureStage {
  public:
+  Fig6Stage() : StressFigureStage(kNeedFit | kNeedStress) {}
   std::string name() const override { return "fig6"; }
   int version() const override { return 1; }
   std::string description() const override {
     return "Fig. 6: |x_i| of the fitted Airy coefficients, open positive, filled negative";
   }
-  std::vector<std::string> upstream() const override { return {"fit", "stress"}; }
-  std::vector<pipeline::StageInput> figure_inputs(const io::Config& config) const override {
-    return stress_figure_inputs(config, kNeedFit | kNeedStress);
-  }
 
   FigureOutput make(const pipeline::StageContext& ctx) const override {
     const PageStyle page = page_style(ctx);
-    const StressArtifacts in = stress_artifacts(ctx, kNeedFit | kNeedStress, name());
+    const StressArtifacts in = artifacts(ctx);
     const double unit = stress_unit(*in.stress);
     const auto& X = in.fit->f64("X");
     if (X.size() != kUnknowns)

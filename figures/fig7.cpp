@@ -24,21 +24,18 @@ namespace {
 
 using namespace render;
 
-class Fig7Stage final : public FigureStage {
+class Fig7Stage final : public StressFigureStage {
  public:
+  Fig7Stage() : StressFigureStage(kNeedFit | kNeedStress) {}
   std::string name() const override { return "fig7"; }
   int version() const override { return 1; }
   std::string description() const override {
     return "Fig. 7: sigma_xx and sigma_xy of the simulation and of the fitted Airy function";
   }
-  std::vector<std::string> upstream() const override { return {"fit", "stress"}; }
-  std::vector<pipeline::StageInput> figure_inputs(const io::Config& config) const override {
-    return stress_figure_inputs(config, kNeedFit | kNeedStress);
-  }
 
   FigureOutput make(const pipeline::StageContext& ctx) const override {
     const PageStyle page = page_style(ctx);
-    const StressArtifacts in = stress_artifacts(ctx, kNeedFit | kNeedStress, name());
+    const StressArtifacts in = artifacts(ctx);
     const io::ArtifactData& st = *in.stress;
     const io::ArtifactData& fit = *in.fit;
     const double unit = stress_unit(st), scale = 1.0 / unit;
@@ -79,10 +76,16 @@ class Fig7Stage final : public FigureStage {
     spec.Delta = Delta;
     spec.D = D;
     spec.column_titles = {"simulation", "Airy function"};
-    spec.rows.push_back({{{sim_xx, levels_xx, "(a)", "xx_sim"}, {airy_xx, levels_xx, "", "xx_airy"}},
-                         vmax_xx, "\\sigma^*_{xx}", "(a)"});
-    spec.rows.push_back({{{sim_xy, levels_xy, "(b)", "xy_sim"}, {airy_xy, levels_xy, "", "xy_airy"}},
-                         vmax_xy, "\\sigma^*_{xy}", "(b)"});
+    spec.rows.push_back(
+        {{{sim_xx, levels_xx, "(a)", "xx_sim"}, {airy_xx, levels_xx, "", "xx_airy"}},
+         vmax_xx,
+         "\\sigma^*_{xx}",
+         "(a)"});
+    spec.rows.push_back(
+        {{{sim_xy, levels_xy, "(b)", "xy_sim"}, {airy_xy, levels_xy, "", "xy_airy"}},
+         vmax_xy,
+         "\\sigma^*_{xy}",
+         "(b)"});
     out.png = draw_field_figure(page, spec, out.extra);
     out.summary = {{"vmax_xx", vmax_xx}, {"vmax_xy", vmax_xy}, {"sigma_unit", unit}};
     return out;

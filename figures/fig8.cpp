@@ -20,21 +20,18 @@ namespace {
 
 using namespace render;
 
-class Fig8Stage final : public FigureStage {
+class Fig8Stage final : public StressFigureStage {
  public:
+  Fig8Stage() : StressFigureStage(kNeedFit | kNeedStress) {}
   std::string name() const override { return "fig8"; }
   int version() const override { return 1; }
   std::string description() const override {
     return "Fig. 8: sigma_xy of the two-term Airy function (E = -F/(pi d), B1 = F/(pi d))";
   }
-  std::vector<std::string> upstream() const override { return {"fit", "stress"}; }
-  std::vector<pipeline::StageInput> figure_inputs(const io::Config& config) const override {
-    return stress_figure_inputs(config, kNeedFit | kNeedStress);
-  }
 
   FigureOutput make(const pipeline::StageContext& ctx) const override {
     const PageStyle page = page_style(ctx);
-    const StressArtifacts in = stress_artifacts(ctx, kNeedFit | kNeedStress, name());
+    const StressArtifacts in = artifacts(ctx);
     const io::ArtifactData& st = *in.stress;
     const double unit = stress_unit(st), scale = 1.0 / unit;
     const double Delta = st.scalar("Delta"), D = st.scalar("D");

@@ -28,22 +28,19 @@ namespace {
 
 using namespace render;
 
-class Fig9Stage final : public FigureStage {
+class Fig9Stage final : public StressFigureStage {
  public:
+  Fig9Stage() : StressFigureStage(kNeedStress) {}
   std::string name() const override { return "fig9"; }
   int version() const override { return 1; }
   std::string description() const override {
     return "Fig. 9: sigma_yy on the upper intruder's surface, outside against inside";
   }
-  std::vector<std::string> upstream() const override { return {"stress"}; }
-  std::vector<pipeline::StageInput> figure_inputs(const io::Config& config) const override {
-    return stress_figure_inputs(config, kNeedStress);
-  }
 
   FigureOutput make(const pipeline::StageContext& ctx) const override {
     const double pi = std::numbers::pi;
     const PageStyle page = page_style(ctx);
-    const StressArtifacts in = stress_artifacts(ctx, kNeedStress, name());
+    const StressArtifacts in = artifacts(ctx);
     const io::ArtifactData& st = *in.stress;
     const double unit = stress_unit(st);
     const double Delta = st.scalar("Delta"), D = st.scalar("D");
@@ -89,7 +86,8 @@ class Fig9Stage final : public FigureStage {
 
     FigureOutput out;
     Table& t = out.table;
-    t.add("theta_polar", "1", "polar angle of the ring point around the upper intruder's centre (rad)");
+    t.add("theta_polar", "1",
+          "polar angle of the ring point around the upper intruder's centre (rad)");
     t.add("theta_bipolar", "1", "bipolar angle vartheta of the ring point (rad)");
     t.add("sigma_yy", "1", "sigma_yy / (F_drag/(pi d)) on the ring, compression positive");
     t.add("sigma_yy_err", "1", "its standard error over seeds");
@@ -119,9 +117,7 @@ class Fig9Stage final : public FigureStage {
     Canvas canvas(page.width_in, ctx.real("fig9.height"), page.dpi);
     Panel p(canvas, canvas.bounds());
     p.x_axis(-pi, pi).y_axis(y_lo, y_hi);
-    p.x_ticks(pi_ticks())
-        .x_label(polar ? "\\theta" : "\\vartheta")
-        .y_label("\\sigma^*_{yy}");
+    p.x_ticks(pi_ticks()).x_label(polar ? "\\theta" : "\\vartheta").y_label("\\sigma^*_{yy}");
     p.fit_into(canvas.bounds().inset(3.0));
     // The inside: theta in (-pi, 0), or |vartheta| > arccos(D/Delta).
     const Color shade = Color::hex(0xececec);

@@ -39,6 +39,28 @@ struct StressArtifacts {
 StressArtifacts stress_artifacts(const pipeline::StageContext& ctx, int needs,
                                  const std::string& figure);
 
+// A figure of the stress_fields point: its upstream stages, its inputs and
+// the artifacts it reads all follow from `needs` (kNeedFit | kNeedStress).
+class StressFigureStage : public FigureStage {
+ public:
+  explicit StressFigureStage(int needs) : needs_(needs) {}
+  std::vector<std::string> upstream() const override {
+    if (needs_ & kNeedFit) return {"fit", "stress"};
+    return {"stress"};
+  }
+  std::vector<pipeline::StageInput> figure_inputs(const io::Config& config) const override {
+    return stress_figure_inputs(config, needs_);
+  }
+
+ protected:
+  StressArtifacts artifacts(const pipeline::StageContext& ctx) const {
+    return stress_artifacts(ctx, needs_, name());
+  }
+
+ private:
+  int needs_;
+};
+
 // F_drag / (pi d) of a stress artifact, d = 1 (k_n).
 double stress_unit(const io::ArtifactData& stress);
 
