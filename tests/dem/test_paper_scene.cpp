@@ -146,6 +146,30 @@ TEST(PaperScene, GoldenHashIsIndependentOfThreadsAndRuns) {
   EXPECT_EQ(one, kGoldenHash);
 }
 
+// The paper configuration: rotating disks, bottom friction, and a force well
+// above yield, so the bed flows, contacts slide and open, and the neighbour
+// lists are rebuilt during the run. Same rule as kGoldenHash.
+constexpr std::uint64_t kGoldenHashFlowing = 0x25056798d2743664ULL;
+
+std::uint64_t flowing_hash(int threads, std::int64_t steps) {
+  DynamicsParams p;
+  p.drag_force = 6e-2;
+  p.rotation = true;
+  p.threads = threads;
+  Simulation sim(paper_scene(), p, paper_packing().state);
+  sim.run(steps);
+  EXPECT_GT(sim.intruder_x(0), 0.5);  // it moved
+  return hash_state(sim.state());
+}
+
+TEST(PaperScene, GoldenHashOfFlowingRotatingBedIsIndependentOfThreads) {
+  const std::uint64_t one = flowing_hash(1, 3000);
+  const std::uint64_t two = flowing_hash(2, 3000);
+  std::printf("flowing state hash after 3000 steps: 0x%016llx\n", static_cast<unsigned long long>(one));
+  EXPECT_EQ(one, two);
+  EXPECT_EQ(one, kGoldenHashFlowing);
+}
+
 TEST(PaperScene, DragRunResumesBitIdentically) {
   DynamicsParams p;
   p.drag_force = 2.5e-2;
