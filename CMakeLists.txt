@@ -18,7 +18,21 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2")
 set(CMAKE_C_FLAGS_RELEASE "-O2")
-add_compile_options(-Wall -Wextra -ffp-contract=off -fno-fast-math)
+# -fno-math-errno: sqrt never sets errno, so it compiles to the instruction
+# (the value is the correctly rounded root either way).
+add_compile_options(-Wall -Wextra -ffp-contract=off -fno-fast-math -fno-math-errno)
+
+# Optional instruction set for the DEM engine (src/dem/CMakeLists.txt). The
+# default is the portable x86-64 baseline. GRANUDRAG_ARCH=x86-64-v3 (AVX2)
+# lets the vectoriser run the disk pair loop four pairs at a time with
+# gathers. Auto-vectorisation never reorders a sum here (floating-point
+# reductions are only vectorised under -ffast-math, and contraction into FMA
+# is off), so that build gives the same bits. Only the engine gets the flag:
+# Eigen's hand-written SIMD kernels choose their packet width, and so their
+# summation order, from the instruction set, which would change the last
+# bits of the stress fit. The golden-hash tests and the ci profile check it
+# (docs/performance.md).
+set(GRANUDRAG_ARCH "" CACHE STRING "Optional -march value for the DEM engine (empty: portable x86-64; x86-64-v3: AVX2)")
 
 find_package(Threads REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)

@@ -9,3 +9,6 @@ add_library(granudrag_dem STATIC
   equilibrate.cpp)
 target_include_directories(granudrag_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(granudrag_dem PUBLIC OpenMP::OpenMP_CXX)
+if(GRANUDRAG_ARCH)
+  target_compile_options(granudrag_dem PRIVATE -march=${GRANUDRAG_ARCH} -ftree-vectorize -fvect-cost-model=dynamic)
+endif()

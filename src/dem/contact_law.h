@@ -26,6 +26,7 @@
 #include <cmath>
 
 #include "dem/params.h"
+#include "dem/select.h"
 
 namespace granudrag::dem {
 
@@ -43,12 +44,12 @@ struct ContactForce {
 };
 
 struct LinearSpringDashpot {
-  double kn = 1.0;     // k_n
-  double kt = 1.0;     // k_n
-  double eta_n = 1.0;  // sqrt(m k_n)
-  double eta_t = 1.0;  // sqrt(m k_n)
-  double mu = 0.2;     // 1
-  double inv_kt = 1.0; // 1 / k_t (0 when k_t = 0), 1/k_n
+  double kn = 1.0;      // k_n
+  double kt = 1.0;      // k_n
+  double eta_n = 1.0;   // sqrt(m k_n)
+  double eta_t = 1.0;   // sqrt(m k_n)
+  double mu = 0.2;      // 1
+  double inv_kt = 1.0;  // 1 / k_t (0 when k_t = 0), 1/k_n
 
   static LinearSpringDashpot from(const ContactParams& c) {
     return {c.kn, c.kt, c.eta_n, c.eta_t, c.mu, c.kt > 0.0 ? 1.0 / c.kt : 0.0};
@@ -56,19 +57,20 @@ struct LinearSpringDashpot {
 
   // xi: the tangential spring of this contact (d), advanced by k.dxi and, on
   // sliding, reset to the Coulomb cap.
-  inline ContactForce evaluate(const ContactKinematics& k, double& xi) const {
+  [[gnu::always_inline]] inline ContactForce evaluate(const ContactKinematics& k,
+                                                      double& xi) const {
     ContactForce f;
     f.fn = kn * k.overlap - eta_n * k.vn;
     const double xi_trial = xi + k.dxi;
     const double ft_trial = -kt * xi_trial - eta_t * k.vt;
-    const double cap = mu * (f.fn > 0.0 ? f.fn : 0.0);
-    // Both outcomes are computed and one is selected, so the sliding test
-    // compiles to a select rather than a branch the predictor cannot learn.
+    const double cap = mu * select(f.fn > 0.0, f.fn, 0.0);
+    // Both outcomes are computed and one is selected by mask arithmetic, so
+    // the sliding test is not a branch the predictor cannot learn.
     const double ft_cap = std::copysign(cap, ft_trial);
     const double xi_cap = -(ft_cap + eta_t * k.vt) * inv_kt;
     f.sliding = std::fabs(ft_trial) > cap;
-    f.ft = f.sliding ? ft_cap : ft_trial;
-    xi = f.sliding ? xi_cap : xi_trial;
+    f.ft = select(f.sliding, ft_cap, ft_trial);
+    xi = select(f.sliding, xi_cap, xi_trial);
     return f;
   }
 };

@@ -116,16 +116,22 @@ void build_transpose(HalfList& list, std::int32_t n) {
   for (const std::int32_t j : list.nbr) ++list.in_start[j + 1];
   for (std::int32_t i = 0; i < n; ++i) list.in_start[i + 1] += list.in_start[i];
   list.in_pair.resize(list.nbr.size());
+  list.owner.resize(list.nbr.size());
+  for (std::int32_t i = 0; i < n; ++i)
+    std::fill(list.owner.begin() + list.row_start[i], list.owner.begin() + list.row_start[i + 1],
+              i);
   std::vector<std::int32_t> fill(list.in_start.begin(), list.in_start.end() - 1);
   for (std::int32_t i = 0; i < n; ++i)
-    for (std::int32_t p = list.row_start[i]; p < list.row_start[i + 1]; ++p) list.in_pair[fill[list.nbr[p]]++] = p;
+    for (std::int32_t p = list.row_start[i]; p < list.row_start[i + 1]; ++p)
+      list.in_pair[fill[list.nbr[p]]++] = p;
 }
 
-void transfer_springs(const HalfList& old_list, const std::vector<double>& old_xi, const HalfList& new_list,
-                      std::vector<double>& new_xi, std::int32_t n) {
+void transfer_springs(const HalfList& old_list, const std::vector<double>& old_xi,
+                      const HalfList& new_list, std::vector<double>& new_xi, std::int32_t n) {
 #pragma omp single
   new_xi.assign(new_list.nbr.size(), 0.0);
-  if (old_list.row_start.size() != static_cast<std::size_t>(n) + 1) return;  // no previous list (barrier above)
+  if (old_list.row_start.size() != static_cast<std::size_t>(n) + 1)
+    return;  // no previous list (barrier above)
 #pragma omp for schedule(static)
   for (std::int32_t i = 0; i < n; ++i) {
     std::int32_t a = old_list.row_start[i];
@@ -147,8 +153,9 @@ void transfer_springs(const HalfList& old_list, const std::vector<double>& old_x
   }
 }
 
-void collect_candidates(const CellGrid& grid, const DiskArrays& d, double cx, double cy, double big_radius,
-                        double max_disk_radius, double skin, std::vector<std::int32_t>& out) {
+void collect_candidates(const CellGrid& grid, const DiskArrays& d, double cx, double cy,
+                        double big_radius, double max_disk_radius, double skin,
+                        std::vector<std::int32_t>& out) {
   out.clear();
   const double reach = big_radius + max_disk_radius + skin;
   const double half_lx = 0.5 * d.lx;
@@ -156,7 +163,8 @@ void collect_candidates(const CellGrid& grid, const DiskArrays& d, double cx, do
   int span_x = static_cast<int>(std::ceil(reach / grid.cell_width()));
   const bool all_columns = 2 * span_x + 1 >= nx;
   const int c0x = grid.cell_x(cx);
-  const int y_lo = std::max(0, grid.cell_y(cy - reach)), y_hi = std::min(ny - 1, grid.cell_y(cy + reach));
+  const int y_lo = std::max(0, grid.cell_y(cy - reach)),
+            y_hi = std::min(ny - 1, grid.cell_y(cy + reach));
   const int x_lo = all_columns ? 0 : -span_x, x_hi = all_columns ? nx - 1 : span_x;
   for (int yy = y_lo; yy <= y_hi; ++yy) {
     for (int ox = x_lo; ox <= x_hi; ++ox) {

@@ -22,6 +22,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "dem/select.h"
+
 namespace granudrag::dem {
 
 class CellGrid {
@@ -40,7 +42,9 @@ class CellGrid {
   double cell_width() const { return cw_; }
   double cell_height() const { return ch_; }
   const std::int32_t* begin(int cx, int cy) const { return order_.data() + start_[cy * nx_ + cx]; }
-  const std::int32_t* end(int cx, int cy) const { return order_.data() + start_[cy * nx_ + cx + 1]; }
+  const std::int32_t* end(int cx, int cy) const {
+    return order_.data() + start_[cy * nx_ + cx + 1];
+  }
 
  private:
   double lx_ = 0, y_lo_ = 0, cw_ = 1, ch_ = 1;
@@ -51,8 +55,11 @@ class CellGrid {
 struct HalfList {
   std::vector<std::int32_t> row_start;  // n + 1
   std::vector<std::int32_t> nbr;        // j of pair p, rows ascending
-  std::vector<std::int32_t> in_start;   // n + 1
-  std::vector<std::int32_t> in_pair;    // pairs p = (i, j) with j the row owner of in_start, ascending i
+  std::vector<std::int32_t>
+      owner;  // i of pair p (the row it belongs to), for flat loops over pairs
+  std::vector<std::int32_t> in_start;  // n + 1
+  std::vector<std::int32_t>
+      in_pair;  // pairs p = (i, j) with j the row owner of in_start, ascending i
   std::size_t pairs() const { return nbr.size(); }
 };
 
@@ -74,19 +81,20 @@ void build_half_list(const CellGrid& grid, const DiskArrays& d, double skin, Hal
 void build_transpose(HalfList& list, std::int32_t n);
 
 // Copies the tangential springs of pairs present in both lists (rows sorted).
-void transfer_springs(const HalfList& old_list, const std::vector<double>& old_xi, const HalfList& new_list,
-                      std::vector<double>& new_xi, std::int32_t n);
+void transfer_springs(const HalfList& old_list, const std::vector<double>& old_xi,
+                      const HalfList& new_list, std::vector<double>& new_xi, std::int32_t n);
 
 // Disks j with |r_j - c| < big_radius + r_j + skin around the centre c,
 // ascending id. Serial.
-void collect_candidates(const CellGrid& grid, const DiskArrays& d, double cx, double cy, double big_radius,
-                        double max_disk_radius, double skin, std::vector<std::int32_t>& out);
+void collect_candidates(const CellGrid& grid, const DiskArrays& d, double cx, double cy,
+                        double big_radius, double max_disk_radius, double skin,
+                        std::vector<std::int32_t>& out);
 
-// Periodic minimum image of a separation in x.
+// Periodic minimum image of a separation in x: dx - lx, dx + lx or dx
+// exactly. Both shifts are computed and one is chosen by a mask select, so
+// the pair loop stays free of branches (and vectorisable).
 inline double minimum_image(double dx, double lx, double half_lx) {
-  if (dx > half_lx) return dx - lx;
-  if (dx < -half_lx) return dx + lx;
-  return dx;
+  return select(dx > half_lx, dx - lx, select(dx < -half_lx, dx + lx, dx));
 }
 
 }  // namespace granudrag::dem

@@ -38,11 +38,21 @@
 //   D intruder-disk pair forces (one thread; ~100 pairs per intruder)
 //   E per-disk gather in ascending partner id, then the second half kick
 // No floating-point sum depends on the thread count.
+//
+// Speed: the three per-step loops (kick + drift, pair forces, kick) are free
+// functions over restrict-qualified arrays with no branch in their bodies:
+// outcomes that vary from element to element (touching, sliding, stuck on
+// the bottom, wrapped across the boundary) are mask selects (dem/select.h).
+// The pair loop runs flat over the pairs of the half list. With
+// GRANUDRAG_ARCH=x86-64-v3 the compiler vectorises all three, four elements
+// per instruction; each lane does the arithmetic of one element in the same
+// order, so the bits are those of the portable build.
 #include "dem/simulation.h"
 
 #include <omp.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <sstream>
 
@@ -51,52 +61,170 @@
 
 namespace granudrag::dem {
 
-InstabilityError::InstabilityError(std::int64_t step, std::int64_t particle, const std::string& cause)
-    : std::runtime_error("dem: instability at step " + std::to_string(step) + ", particle " + std::to_string(particle) +
-                         ": " + cause),
+InstabilityError::InstabilityError(std::int64_t step, std::int64_t particle,
+                                   const std::string& cause)
+    : std::runtime_error("dem: instability at step " + std::to_string(step) + ", particle " +
+                         std::to_string(particle) + ": " + cause),
       step_(step),
       particle_(particle),
       cause_(cause) {}
 
 namespace {
 
-// Implicit Coulomb friction with velocity budget `budget` = mu_b g h.
-inline void bottom_friction_stick(double& vx, double& vy, double budget) {
+// Implicit Coulomb friction with velocity budget `budget` = mu_b g h: the
+// disk stops exactly when |v| <= budget, else |v| loses budget. Both
+// outcomes are computed and selected (a resting disk's discarded scale may
+// be NaN, 0/0 at v = 0 and mu_b = 0), so the kick loops have no branch.
+[[gnu::always_inline]] inline void bottom_friction_stick(double& vx, double& vy, double budget) {
   const double s2 = vx * vx + vy * vy;
-  if (s2 <= budget * budget) {
-    vx = 0.0;
-    vy = 0.0;
-    return;
-  }
+  const bool stuck = s2 <= budget * budget;
   const double scale = 1.0 - budget / std::sqrt(s2);
-  vx *= scale;
-  vy *= scale;
+  vx = select(stuck, 0.0, vx * scale);
+  vy = select(stuck, 0.0, vy * scale);
 }
 
 // One half kick of length h with acceleration (ax, ay) from every force but
-// the bottom friction, then the bottom friction.
-inline void half_kick(BottomFriction law, double& vx, double& vy, double ax, double ay, double h, double mu_g) {
-  switch (law) {
-    case BottomFriction::Implicit:
-      vx += h * ax;
-      vy += h * ay;
-      bottom_friction_stick(vx, vy, mu_g * h);
-      return;
-    case BottomFriction::NaiveSign: {
-      const double s = std::sqrt(vx * vx + vy * vy);
-      if (s > 0.0) {
-        ax -= mu_g * vx / s;
-        ay -= mu_g * vy / s;
-      }
-      vx += h * ax;
-      vy += h * ay;
-      return;
-    }
-    case BottomFriction::Off:
-      vx += h * ax;
-      vy += h * ay;
-      return;
+// the bottom friction, then the bottom friction. The law is a template
+// argument so each kick loop is compiled once per law, without a switch.
+template <BottomFriction kLaw>
+[[gnu::always_inline]] inline void half_kick(double& vx, double& vy, double ax, double ay, double h,
+                                             double mu_g) {
+  if constexpr (kLaw == BottomFriction::Implicit) {
+    vx += h * ax;
+    vy += h * ay;
+    bottom_friction_stick(vx, vy, mu_g * h);
+  } else if constexpr (kLaw == BottomFriction::NaiveSign) {
+    const double s = std::sqrt(vx * vx + vy * vy);
+    const bool moving = s > 0.0;
+    ax = select(moving, ax - mu_g * vx / s, ax);
+    ay = select(moving, ay - mu_g * vy / s, ay);
+    vx += h * ax;
+    vy += h * ay;
+  } else {
+    vx += h * ax;
+    vy += h * ay;
   }
+}
+
+// Calls f with the bottom-friction law and the presence of external forces
+// as compile-time constants.
+template <class F>
+void dispatch_kick(BottomFriction law, bool external, F&& f) {
+  auto with_law = [&](auto ext) {
+    switch (law) {
+      case BottomFriction::Implicit:
+        return f(std::integral_constant<BottomFriction, BottomFriction::Implicit>{}, ext);
+      case BottomFriction::NaiveSign:
+        return f(std::integral_constant<BottomFriction, BottomFriction::NaiveSign>{}, ext);
+      case BottomFriction::Off:
+        return f(std::integral_constant<BottomFriction, BottomFriction::Off>{}, ext);
+    }
+  };
+  if (external)
+    with_law(std::true_type{});
+  else
+    with_law(std::false_type{});
+}
+
+// Bits of a double as a signed integer. For non-negative numbers the
+// integer order is the numeric order, so a maximum over squared distances
+// can be taken on integers, which vectorises; a NaN (above +inf in bits) is
+// mapped to 0 so that, as with `if (d2 > max)`, it never becomes the maximum.
+[[gnu::always_inline]] inline std::int64_t nonnegative_order_bits(double d2) {
+  constexpr std::int64_t kInfBits = 0x7ff0000000000000LL;
+  const std::int64_t b = std::bit_cast<std::int64_t>(d2);
+  return b > kInfBits ? 0 : b;
+}
+
+// True when v is neither infinite nor NaN, from the exponent bits (an
+// integer test, so it vectorises).
+[[gnu::always_inline]] inline bool finite_bits(double v) {
+  constexpr std::uint64_t kExp = 0x7ff0000000000000ULL;
+  return (std::bit_cast<std::uint64_t>(v) & kExp) != kExp;
+}
+
+// Phase A for mobile disks [i0, i1): the first half kick to v(t+dt/2), the
+// full-step prediction v~ (a second half kick with the same acceleration),
+// the drift, and the largest squared displacement since the last list
+// build. Returns the bits of that maximum (nonnegative_order_bits).
+template <BottomFriction kLaw, bool kExternal>
+std::int64_t kick_drift_loop(std::int32_t i0, std::int32_t i1, const double* __restrict fx,
+                             const double* __restrict fy, const double* __restrict ext_fx,
+                             const double* __restrict ext_fy, const double* __restrict inv_mass,
+                             const double* __restrict vx, const double* __restrict vy,
+                             double* __restrict vhx, double* __restrict vhy, double* __restrict vpx,
+                             double* __restrict vpy, double* __restrict x, double* __restrict y,
+                             const double* __restrict xref, const double* __restrict yref,
+                             const double h, const double step_dt, const double friction,
+                             const double box, const double half_box) {
+  std::int64_t maxbits = 0;
+  for (std::int32_t i = i0; i < i1; ++i) {
+    double ax = fx[i], ay = fy[i];
+    if constexpr (kExternal) {
+      ax += ext_fx[i];
+      ay += ext_fy[i];
+    }
+    ax *= inv_mass[i];
+    ay *= inv_mass[i];
+    double hx = vx[i], hy = vy[i];
+    half_kick<kLaw>(hx, hy, ax, ay, h, friction);
+    double px = hx, py = hy;
+    half_kick<kLaw>(px, py, ax, ay, h, friction);
+    vhx[i] = hx;
+    vhy[i] = hy;
+    vpx[i] = px;
+    vpy[i] = py;
+    const double xs = x[i] + step_dt * hx;
+    const double xn = select(xs >= half_box, xs - box, select(xs < -half_box, xs + box, xs));
+    x[i] = xn;
+    const double yn = y[i] + step_dt * hy;
+    y[i] = yn;
+    const double ddx = minimum_image(xn - xref[i], box, half_box), ddy = yn - yref[i];
+    const std::int64_t b = nonnegative_order_bits(ddx * ddx + ddy * ddy);
+    maxbits = b > maxbits ? b : maxbits;
+  }
+  return maxbits;
+}
+
+// Phase E, second part, for mobile disks [i0, i1): the second half kick
+// from v(t+dt/2) with the gathered forces, the spin update, and the
+// watchdog (NaN anywhere in the disk, or a centre beyond a wall line).
+// Returns 1 when the watchdog trips.
+template <BottomFriction kLaw, bool kExternal, bool kRot>
+int kick_loop(std::int32_t i0, std::int32_t i1, const double* __restrict fx,
+              const double* __restrict fy, const double* __restrict spin_sum,
+              const double* __restrict ext_fx, const double* __restrict ext_fy,
+              const double* __restrict inv_mass, const double* __restrict vhx,
+              const double* __restrict vhy, double* __restrict vx, double* __restrict vy,
+              const double* __restrict x, const double* __restrict y,
+              const double* __restrict radius, const double* __restrict omh,
+              const double* __restrict inv_inertia, double* __restrict torque,
+              double* __restrict omega, const double h, const double friction, const bool walls,
+              const double wall_y) {
+  int bad = 0;
+  for (std::int32_t i = i0; i < i1; ++i) {
+    const double sx = fx[i], sy = fy[i];
+    double ax = sx, ay = sy;
+    if constexpr (kExternal) {
+      ax += ext_fx[i];
+      ay += ext_fy[i];
+    }
+    ax *= inv_mass[i];
+    ay *= inv_mass[i];
+    double nvx = vhx[i], nvy = vhy[i];
+    half_kick<kLaw>(nvx, nvy, ax, ay, h, friction);
+    vx[i] = nvx;
+    vy[i] = nvy;
+    if constexpr (kRot) {
+      const double tq = -radius[i] * spin_sum[i];
+      torque[i] = tq;
+      omega[i] = omh[i] + h * tq * inv_inertia[i];
+    }
+    const double check = x[i] + y[i] + nvx + nvy + sx + sy;
+    bad |= !finite_bits(check);
+    bad |= walls & (std::fabs(y[i]) > wall_y);
+  }
+  return bad;
 }
 
 std::string num(double v) {
@@ -136,7 +264,8 @@ struct Simulation::Impl {
   std::vector<double> omega, omh, omp, torque, inv_inertia;  // rotation only
   std::vector<double> ext_fx, ext_fy;
   bool has_external = false;
-  std::vector<double> from_intruder_fx, from_intruder_fy, from_intruder_ft;  // written by phase D, consumed by E
+  std::vector<double> from_intruder_fx, from_intruder_fy,
+      from_intruder_ft;  // written by phase D, consumed by E
 
   // Cold disk data.
   std::vector<double> mass;
@@ -193,7 +322,8 @@ struct Simulation::Impl {
   void restore_springs(const std::vector<TangentialSpring>& springs);
 };
 
-Simulation::Impl::Impl(const Scene& s, const DynamicsParams& prm, const State& st) : scene(s), p(prm) {
+Simulation::Impl::Impl(const Scene& s, const DynamicsParams& prm, const State& st)
+    : scene(s), p(prm) {
   validate_scene(scene);
   dt = resolve_time_step(scene, p);
   hdt = 0.5 * dt;
@@ -203,18 +333,20 @@ Simulation::Impl::Impl(const Scene& s, const DynamicsParams& prm, const State& s
   drag = p.drag_force;
   if (!(p.neighbor_skin > 0) || !(p.intruder_skin > 0))
     throw std::invalid_argument("dem: neighbor_skin and intruder_skin must be positive (d)");
-  if (!(p.max_overlap_fraction > 0)) throw std::invalid_argument("dem: max_overlap_fraction must be positive");
+  if (!(p.max_overlap_fraction > 0))
+    throw std::invalid_argument("dem: max_overlap_fraction must be positive");
   overlap_limit = 2.0 * p.max_overlap_fraction;
 
   const std::size_t total = st.size();
   auto need = [&](bool ok, const std::string& what) {
     if (!ok) throw std::invalid_argument("dem: state is inconsistent with the scene: " + what);
   };
-  need(st.y.size() == total && st.vx.size() == total && st.vy.size() == total && st.fx.size() == total &&
-           st.fy.size() == total && st.radius.size() == total && st.mass.size() == total &&
-           st.species.size() == total && st.kind.size() == total,
+  need(st.y.size() == total && st.vx.size() == total && st.vy.size() == total &&
+           st.fx.size() == total && st.fy.size() == total && st.radius.size() == total &&
+           st.mass.size() == total && st.species.size() == total && st.kind.size() == total,
        "per-particle arrays differ in length");
-  need(std::fabs(st.lx - scene.lx) <= 1e-12 * scene.lx && std::fabs(st.ly - scene.ly) <= 1e-12 * scene.ly,
+  need(std::fabs(st.lx - scene.lx) <= 1e-12 * scene.lx &&
+           std::fabs(st.ly - scene.ly) <= 1e-12 * scene.ly,
        "box differs");
   n_mobile = st.count(Kind::Mobile);
   const std::int64_t n_wall = st.count(Kind::Wall);
@@ -223,10 +355,11 @@ Simulation::Impl::Impl(const Scene& s, const DynamicsParams& prm, const State& s
   need(n_wall == wall_count(scene), "wall count " + std::to_string(n_wall));
   need(ni == scene.n_intruders, "intruder count " + std::to_string(ni));
   for (std::size_t k = 0; k < total; ++k) {
-    const auto expect = k < static_cast<std::size_t>(n_mobile) ? Kind::Mobile
+    const auto expect = k < static_cast<std::size_t>(n_mobile)            ? Kind::Mobile
                         : k < static_cast<std::size_t>(n_mobile + n_wall) ? Kind::Wall
-                                                                            : Kind::Intruder;
-    need(st.kind[k] == static_cast<std::int32_t>(expect), "ids must be ordered mobile, wall, intruder");
+                                                                          : Kind::Intruder;
+    need(st.kind[k] == static_cast<std::int32_t>(expect),
+         "ids must be ordered mobile, wall, intruder");
   }
   need(st.intruder_image.size() == static_cast<std::size_t>(ni), "intruder_image size");
   const bool state_rot = !st.omega.empty();
@@ -291,7 +424,8 @@ Simulation::Impl::Impl(const Scene& s, const DynamicsParams& prm, const State& s
     need(st.mass[g] > 0, "intruder mass");
   }
   if (p.intruder_motion == IntruderMotion::RigidGroup)
-    for (int k = 1; k < ni; ++k) need(ivx[k] == ivx[0], "rigid intruder group with different velocities");
+    for (int k = 1; k < ni; ++k)
+      need(ivx[k] == ivx[0], "rigid intruder group with different velocities");
   ivh.assign(ni, 0.0);
   ivp.assign(ni, 0.0);
   iimage = st.intruder_image;
@@ -304,7 +438,8 @@ Simulation::Impl::Impl(const Scene& s, const DynamicsParams& prm, const State& s
   // Grid over the wall band; cells hold the largest disk-disk cutoff.
   const double min_cell = 2.0 * max_disk_radius + p.neighbor_skin;
   grid.setup(lx, -half_ly - max_disk_radius, half_ly + max_disk_radius, min_cell);
-  if (lx < 2.0 * min_cell) throw std::invalid_argument("dem: lx = " + num(lx) + " d is below twice the neighbour cutoff");
+  if (lx < 2.0 * min_cell)
+    throw std::invalid_argument("dem: lx = " + num(lx) + " d is below twice the neighbour cutoff");
   slots.assign(threads, ThreadSlot{});
 
   // Lists at the current positions, then the stored springs.
@@ -318,7 +453,8 @@ void Simulation::Impl::restore_springs(const std::vector<TangentialSpring>& spri
   for (const TangentialSpring& c : springs) {
     bool placed = false;
     if (c.j < n) {
-      const auto b = list.nbr.begin() + list.row_start[c.i], e = list.nbr.begin() + list.row_start[c.i + 1];
+      const auto b = list.nbr.begin() + list.row_start[c.i],
+                 e = list.nbr.begin() + list.row_start[c.i + 1];
       const auto it = std::lower_bound(b, e, static_cast<std::int32_t>(c.j));
       if (it != e && *it == c.j) {
         xi[it - list.nbr.begin()] = c.xi;
@@ -326,14 +462,16 @@ void Simulation::Impl::restore_springs(const std::vector<TangentialSpring>& spri
       }
     } else if (c.j < n + ni && c.i < n) {
       IntruderContacts& k = ic[c.j - n];
-      const auto it = std::lower_bound(k.cand.begin(), k.cand.end(), static_cast<std::int32_t>(c.i));
+      const auto it =
+          std::lower_bound(k.cand.begin(), k.cand.end(), static_cast<std::int32_t>(c.i));
       if (it != k.cand.end() && *it == c.i) {
         k.xi[it - k.cand.begin()] = c.xi;
         placed = true;
       }
     }
     if (!placed)
-      throw std::invalid_argument("dem: state holds a tangential spring (" + std::to_string(c.i) + ", " + std::to_string(c.j) +
+      throw std::invalid_argument("dem: state holds a tangential spring (" + std::to_string(c.i) +
+                                  ", " + std::to_string(c.j) +
                                   ") between particles that are not near each other");
   }
 }
@@ -398,37 +536,14 @@ double Simulation::Impl::intruder_acceleration(int k) const {
 }
 
 void Simulation::Impl::kick_drift(std::int32_t i0, std::int32_t i1, ThreadSlot& slot) {
-  double maxd2 = 0.0;
-  const BottomFriction bf = p.bottom_friction;
-  const bool with_external = has_external;
-  const double box = lx, half_box = half_lx, h = hdt, step_dt = dt, friction = mu_g;
   const std::int32_t i_end = std::min<std::int32_t>(i1, static_cast<std::int32_t>(n_mobile));
-  for (std::int32_t i = i0; i < i_end; ++i) {
-    double ax = fx[i], ay = fy[i];
-    if (with_external) {
-      ax += ext_fx[i];
-      ay += ext_fy[i];
-    }
-    ax *= inv_mass[i];
-    ay *= inv_mass[i];
-    double hx = vx[i], hy = vy[i];
-    half_kick(bf, hx, hy, ax, ay, h, friction);
-    double px = hx, py = hy;
-    half_kick(bf, px, py, ax, ay, h, friction);
-    vhx[i] = hx;
-    vhy[i] = hy;
-    vpx[i] = px;
-    vpy[i] = py;
-    double xn = x[i] + step_dt * hx;
-    if (xn >= half_box) xn -= box;
-    else if (xn < -half_box) xn += box;
-    x[i] = xn;
-    const double yn = y[i] + step_dt * hy;
-    y[i] = yn;
-    const double ddx = minimum_image(xn - xref[i], box, half_box), ddy = yn - yref[i];
-    const double d2 = ddx * ddx + ddy * ddy;
-    if (d2 > maxd2) maxd2 = d2;
-  }
+  std::int64_t maxbits = 0;
+  dispatch_kick(p.bottom_friction, has_external, [&](auto law, auto ext) {
+    maxbits = kick_drift_loop<decltype(law)::value, decltype(ext)::value>(
+        i0, i_end, fx.data(), fy.data(), ext_fx.data(), ext_fy.data(), inv_mass.data(), vx.data(),
+        vy.data(), vhx.data(), vhy.data(), vpx.data(), vpy.data(), x.data(), y.data(), xref.data(),
+        yref.data(), hdt, dt, mu_g, lx, half_lx);
+  });
   if (p.rotation) {
     for (std::int32_t i = i0; i < i_end; ++i) {
       const double a = torque[i] * inv_inertia[i];
@@ -436,7 +551,7 @@ void Simulation::Impl::kick_drift(std::int32_t i0, std::int32_t i1, ThreadSlot& 
       omp[i] = omh[i] + hdt * a;
     }
   }
-  slot.max_disp2 = maxd2;
+  slot.max_disp2 = std::bit_cast<double>(maxbits);
 }
 
 void Simulation::Impl::intruder_kick_drift(double& idisp) {
@@ -454,7 +569,8 @@ void Simulation::Impl::intruder_kick_drift(double& idisp) {
       --iimage[k];
     }
     ix[k] = xn;
-    if (!ixref.empty()) idisp = std::max(idisp, std::fabs(minimum_image(xn - ixref[k], lx, half_lx)));
+    if (!ixref.empty())
+      idisp = std::max(idisp, std::fabs(minimum_image(xn - ixref[k], lx, half_lx)));
   }
 }
 
@@ -470,13 +586,19 @@ struct PairOutput {
   double fx, fy, ft, overlap;
 };
 
+// Evaluates one pair whether or not it touches: everything is computed and
+// the result of a pair that does not touch (r >= r_i + r_j) is replaced by
+// zero force and a zero spring by mask selects. In a flowing bed about a
+// third of the listed pairs are open and which ones changes every step, so
+// a branch on the contact test mispredicts often; computing the open pairs
+// costs less. The distance of an open pair is positive, so its square root
+// and division are finite and the discarded values are harmless. For a
+// touching pair the arithmetic is the same as a branching evaluation.
 template <class Law>
-inline bool evaluate_pair(const Law& law, const PairInput& in, double dt, double& xi, PairOutput& out) {
+[[gnu::always_inline]] inline bool evaluate_pair(const Law& law, const PairInput& in, double dt,
+                                                 double& xi, PairOutput& out) {
   const double r2 = in.dx * in.dx + in.dy * in.dy;
-  if (r2 >= in.rc * in.rc) {
-    xi = 0.0;
-    return false;
-  }
+  const bool touching = r2 < in.rc * in.rc;
   const double r = std::sqrt(r2);
   const double inv_r = 1.0 / r;
   const double nx = in.dx * inv_r, ny = in.dy * inv_r;
@@ -486,66 +608,68 @@ inline bool evaluate_pair(const Law& law, const PairInput& in, double dt, double
   k.vn = in.dvx * nx + in.dvy * ny;
   k.vt = in.dvx * tx + in.dvy * ty - in.spin_full;
   k.dxi = dt * (in.dhx * tx + in.dhy * ty - in.spin_half);
-  const ContactForce f = law.evaluate(k, xi);
-  out.fx = f.fn * nx + f.ft * tx;
-  out.fy = f.fn * ny + f.ft * ty;
-  out.ft = f.ft;
-  out.overlap = k.overlap;
-  return true;
+  double spring = xi;
+  const ContactForce f = law.evaluate(k, spring);
+  xi = select(touching, spring, 0.0);
+  out.fx = select(touching, f.fn * nx + f.ft * tx, 0.0);
+  out.fy = select(touching, f.fn * ny + f.ft * ty, 0.0);
+  out.ft = select(touching, f.ft, 0.0);
+  out.overlap = select(touching, k.overlap, 0.0);
+  return touching;
+}
+
+// One flat loop over the pairs q0..q1 of the half list: i and j are both
+// read through index arrays, so the body is the same for every pair and has
+// no branch; an x86-64-v3 build vectorises it with gathers (each lane is one
+// pair, so the arithmetic per pair is unchanged and no sum is reordered). A
+// free function of restrict-qualified arrays, so the compiler knows the
+// outputs alias nothing it reads. Returns 1 when an overlap exceeds its limit.
+template <bool kRot>
+int disk_pair_loop(std::int32_t q0, std::int32_t q1, const std::int32_t* __restrict own,
+                   const std::int32_t* __restrict nb, const double* __restrict X,
+                   const double* __restrict Y, const double* __restrict R,
+                   const double* __restrict VPX, const double* __restrict VPY,
+                   const double* __restrict VHX, const double* __restrict VHY,
+                   const double* __restrict OMP, const double* __restrict OMH,
+                   double* __restrict pxi, double* __restrict ofx, double* __restrict ofy,
+                   double* __restrict oft, const LinearSpringDashpot lw, const double box,
+                   const double half_box, const double h, const double limit) {
+  int flag = 0;
+  for (std::int32_t q = q0; q < q1; ++q) {
+    const std::int32_t i = own[q], j = nb[q];
+    const double ri = R[i], rj = R[j];
+    PairInput in;
+    in.dx = minimum_image(X[i] - X[j], box, half_box);
+    in.dy = Y[i] - Y[j];
+    in.rc = ri + rj;
+    in.dvx = VPX[i] - VPX[j];
+    in.dvy = VPY[i] - VPY[j];
+    in.dhx = VHX[i] - VHX[j];
+    in.dhy = VHY[i] - VHY[j];
+    if constexpr (kRot) {
+      in.spin_full = ri * OMP[i] + rj * OMP[j];
+      in.spin_half = ri * OMH[i] + rj * OMH[j];
+    } else {
+      in.spin_full = 0.0;
+      in.spin_half = 0.0;
+    }
+    PairOutput o;
+    evaluate_pair(lw, in, h, pxi[q], o);
+    ofx[q] = o.fx;
+    ofy[q] = o.fy;
+    if constexpr (kRot) oft[q] = o.ft;
+    flag |= o.overlap > limit * select(ri < rj, ri, rj);
+  }
+  return flag;
 }
 
 template <bool kRot>
 void Simulation::Impl::pair_forces(std::int32_t i0, std::int32_t i1, ThreadSlot& slot) {
-  int flag = 0;
-  const std::int32_t* rs = list.row_start.data();
-  const std::int32_t* nb = list.nbr.data();
-  double* pxi = xi.data();
-  double* ofx = pfx.data();
-  double* ofy = pfy.data();
-  double* oft = kRot ? pft.data() : nullptr;
-  const double* X = x.data();
-  const double* Y = y.data();
-  const double* R = radius.data();
-  const double* VPX = vpx.data();
-  const double* VPY = vpy.data();
-  const double* VHX = vhx.data();
-  const double* VHY = vhy.data();
-  const LinearSpringDashpot lw = law;
-  const double box = lx, half_box = half_lx, h = dt, limit = overlap_limit;
-  for (std::int32_t i = i0; i < i1; ++i) {
-    const double xi_ = X[i], yi = Y[i], ri = R[i];
-    const double vpxi = VPX[i], vpyi = VPY[i], vhxi = VHX[i], vhyi = VHY[i];
-    for (std::int32_t q = rs[i]; q < rs[i + 1]; ++q) {
-      const std::int32_t j = nb[q];
-      PairInput in;
-      in.dx = minimum_image(xi_ - X[j], box, half_box);
-      in.dy = yi - Y[j];
-      in.rc = ri + R[j];
-      in.dvx = vpxi - VPX[j];
-      in.dvy = vpyi - VPY[j];
-      in.dhx = vhxi - VHX[j];
-      in.dhy = vhyi - VHY[j];
-      if constexpr (kRot) {
-        in.spin_full = ri * omp[i] + R[j] * omp[j];
-        in.spin_half = ri * omh[i] + R[j] * omh[j];
-      } else {
-        in.spin_full = 0.0;
-        in.spin_half = 0.0;
-      }
-      PairOutput o;
-      if (evaluate_pair(lw, in, h, pxi[q], o)) {
-        ofx[q] = o.fx;
-        ofy[q] = o.fy;
-        if constexpr (kRot) oft[q] = o.ft;
-        if (o.overlap > limit * std::min(ri, R[j])) flag = 1;
-      } else {
-        ofx[q] = 0.0;
-        ofy[q] = 0.0;
-        if constexpr (kRot) oft[q] = 0.0;
-      }
-    }
-  }
-  slot.overlap_flag = flag;
+  slot.overlap_flag = disk_pair_loop<kRot>(
+      list.row_start[i0], list.row_start[i1], list.owner.data(), list.nbr.data(), x.data(),
+      y.data(), radius.data(), vpx.data(), vpy.data(), vhx.data(), vhy.data(),
+      kRot ? omp.data() : nullptr, kRot ? omh.data() : nullptr, xi.data(), pfx.data(), pfy.data(),
+      kRot ? pft.data() : nullptr, law, lx, half_lx, dt, overlap_limit);
 }
 
 // Serial. Intruder k is "i" of each pair (n points from the disk to the
@@ -597,61 +721,55 @@ void Simulation::Impl::intruder_forces(int& overlap_flag) {
 
 template <bool kRot>
 void Simulation::Impl::gather_kick(std::int32_t i0, std::int32_t i1, ThreadSlot& slot) {
-  int bad = 0;
-  const BottomFriction bf = p.bottom_friction;
   const std::int32_t* rs = list.row_start.data();
   const std::int32_t* is = list.in_start.data();
   const std::int32_t* ip = list.in_pair.data();
   const double* PFX = pfx.data();
   const double* PFY = pfy.data();
-  const bool with_intruders = ni > 0, with_external = has_external, walls = scene.walls;
-  const double h = hdt, friction = mu_g, wall_y = half_ly;
+  const double* PFT = kRot ? pft.data() : nullptr;
+  double* spin_sum =
+      kRot ? from_intruder_ft.data() : nullptr;  // reused: holds the gathered tangential sum
+  const bool with_intruders = ni > 0;
+  // Gather: per disk, in ascending partner id (pairs where it is j, then
+  // its own row), then the intruder contacts. Wall disks too (their forces
+  // are reported).
   for (std::int32_t i = i0; i < i1; ++i) {
     double sx = 0.0, sy = 0.0, st = 0.0;
     for (std::int32_t q = is[i]; q < is[i + 1]; ++q) {
       const std::int32_t pp = ip[q];
       sx -= PFX[pp];
       sy -= PFY[pp];
-      if constexpr (kRot) st += pft[pp];
+      if constexpr (kRot) st += PFT[pp];
     }
     for (std::int32_t pp = rs[i]; pp < rs[i + 1]; ++pp) {
       sx += PFX[pp];
       sy += PFY[pp];
-      if constexpr (kRot) st += pft[pp];
+      if constexpr (kRot) st += PFT[pp];
     }
     if (with_intruders) {
       sx += from_intruder_fx[i];
       sy += from_intruder_fy[i];
       from_intruder_fx[i] = 0.0;
       from_intruder_fy[i] = 0.0;
-      if constexpr (kRot) {
-        st += from_intruder_ft[i];
-        from_intruder_ft[i] = 0.0;
-      }
+      if constexpr (kRot) st += from_intruder_ft[i];
     }
     fx[i] = sx;
     fy[i] = sy;
-    if (fixed[i]) continue;
-    double ax = sx, ay = sy;
-    if (with_external) {
-      ax += ext_fx[i];
-      ay += ext_fy[i];
-    }
-    ax *= inv_mass[i];
-    ay *= inv_mass[i];
-    double nvx = vhx[i], nvy = vhy[i];
-    half_kick(bf, nvx, nvy, ax, ay, h, friction);
-    vx[i] = nvx;
-    vy[i] = nvy;
-    if constexpr (kRot) {
-      torque[i] = -radius[i] * st;
-      omega[i] = omh[i] + h * torque[i] * inv_inertia[i];
-    }
-    // Watchdog: NaN anywhere in the disk, or a centre beyond a wall line.
-    const double check = x[i] + y[i] + nvx + nvy + sx + sy;
-    if (!std::isfinite(check)) bad = 1;
-    if (walls && std::fabs(y[i]) > wall_y) bad = 1;
+    if constexpr (kRot) spin_sum[i] = st;
   }
+  // Kick the mobile disks among them.
+  const std::int32_t i_end = std::min<std::int32_t>(i1, static_cast<std::int32_t>(n_mobile));
+  int bad = 0;
+  dispatch_kick(p.bottom_friction, has_external, [&](auto law, auto ext) {
+    bad = kick_loop<decltype(law)::value, decltype(ext)::value, kRot>(
+        i0, i_end, fx.data(), fy.data(), spin_sum, ext_fx.data(), ext_fy.data(), inv_mass.data(),
+        vhx.data(), vhy.data(), vx.data(), vy.data(), x.data(), y.data(), radius.data(),
+        kRot ? omh.data() : nullptr, kRot ? inv_inertia.data() : nullptr,
+        kRot ? torque.data() : nullptr, kRot ? omega.data() : nullptr, hdt, mu_g, scene.walls,
+        half_ly);
+  });
+  if constexpr (kRot)
+    for (std::int32_t i = i0; i < i1; ++i) spin_sum[i] = 0.0;
   slot.bad_flag = bad;
 }
 
@@ -683,7 +801,8 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
     const int nt = omp_get_num_threads();
     const int tid = omp_get_thread_num();
     const std::int32_t i0 = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * tid / nt);
-    const std::int32_t i1 = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * (tid + 1) / nt);
+    const std::int32_t i1 =
+        static_cast<std::int32_t>(static_cast<std::int64_t>(n) * (tid + 1) / nt);
     ThreadSlot& slot = slots[tid];
     for (std::int64_t s = 0; s < steps; ++s) {
       // A: kick + drift.
@@ -695,7 +814,8 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
       for (int t = 0; t < nt; ++t) maxd2 = std::max(maxd2, slots[t].max_disp2);
       const double dmax = std::sqrt(maxd2);
       const bool rebuild_d = 2.0 * dmax > p.neighbor_skin || !std::isfinite(dmax);
-      const bool rebuild_i = ni > 0 && (rebuild_d || idisp_shared + dmax + disp_at_intruder_build > p.intruder_skin);
+      const bool rebuild_i =
+          ni > 0 && (rebuild_d || idisp_shared + dmax + disp_at_intruder_build > p.intruder_skin);
       if (rebuild_d) rebuild_disks();
       if (rebuild_i) {
 #pragma omp single
@@ -738,18 +858,21 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
 void Simulation::Impl::diagnose() const {
   // First particle (lowest id) with a problem, in a fixed order of causes.
   for (std::int32_t i = 0; i < n; ++i) {
-    if (!std::isfinite(x[i]) || !std::isfinite(y[i]) || !std::isfinite(vx[i]) || !std::isfinite(vy[i]) ||
-        !std::isfinite(fx[i]) || !std::isfinite(fy[i]))
+    if (!std::isfinite(x[i]) || !std::isfinite(y[i]) || !std::isfinite(vx[i]) ||
+        !std::isfinite(vy[i]) || !std::isfinite(fx[i]) || !std::isfinite(fy[i]))
       throw InstabilityError(step, i, "non-finite position, velocity or force (NaN/inf)");
   }
   for (int k = 0; k < ni; ++k)
     if (!std::isfinite(ix[k]) || !std::isfinite(ivx[k]) || !std::isfinite(ifx[k]))
-      throw InstabilityError(step, n + k, "non-finite intruder position, velocity or force (NaN/inf)");
+      throw InstabilityError(step, n + k,
+                             "non-finite intruder position, velocity or force (NaN/inf)");
   if (scene.walls)
     for (std::int32_t i = 0; i < n_mobile; ++i)
       if (std::fabs(y[i]) > half_ly)
-        throw InstabilityError(step, i, "mobile disk crossed the wall line y = " + num(y[i] > 0 ? half_ly : -half_ly) +
-                                            " (y = " + num(y[i]) + " d)");
+        throw InstabilityError(
+            step, i,
+            "mobile disk crossed the wall line y = " + num(y[i] > 0 ? half_ly : -half_ly) +
+                " (y = " + num(y[i]) + " d)");
   for (std::int32_t i = 0; i < n; ++i) {
     for (std::int32_t q = list.row_start[i]; q < list.row_start[i + 1]; ++q) {
       const std::int32_t j = list.nbr[q];
@@ -757,8 +880,10 @@ void Simulation::Impl::diagnose() const {
       const double ov = radius[i] + radius[j] - std::sqrt(dx * dx + dy * dy);
       const double dmin = 2.0 * std::min(radius[i], radius[j]);
       if (ov > p.max_overlap_fraction * dmin)
-        throw InstabilityError(step, i, "overlap " + num(ov) + " d with particle " + std::to_string(j) + " exceeds " +
-                                            num(p.max_overlap_fraction) + " of the smaller diameter " + num(dmin) + " d");
+        throw InstabilityError(step, i,
+                               "overlap " + num(ov) + " d with particle " + std::to_string(j) +
+                                   " exceeds " + num(p.max_overlap_fraction) +
+                                   " of the smaller diameter " + num(dmin) + " d");
     }
   }
   for (int k = 0; k < ni; ++k) {
@@ -766,8 +891,10 @@ void Simulation::Impl::diagnose() const {
       const double dx = minimum_image(ix[k] - x[j], lx, half_lx), dy = iy[k] - y[j];
       const double ov = iradius[k] + radius[j] - std::sqrt(dx * dx + dy * dy);
       if (ov > p.max_overlap_fraction * 2.0 * radius[j])
-        throw InstabilityError(step, j, "overlap " + num(ov) + " d with intruder " + std::to_string(n + k) + " exceeds " +
-                                            num(p.max_overlap_fraction) + " of the disk diameter " + num(2.0 * radius[j]) + " d");
+        throw InstabilityError(step, j,
+                               "overlap " + num(ov) + " d with intruder " + std::to_string(n + k) +
+                                   " exceeds " + num(p.max_overlap_fraction) +
+                                   " of the disk diameter " + num(2.0 * radius[j]) + " d");
     }
   }
   throw InstabilityError(step, -1, "watchdog tripped without a located cause");
@@ -826,9 +953,11 @@ void Simulation::run(std::int64_t steps, const Progress& progress) {
   }
 }
 
-void Simulation::run_sampled(std::int64_t steps, std::int64_t every, const std::function<void(Simulation&)>& on_sample,
+void Simulation::run_sampled(std::int64_t steps, std::int64_t every,
+                             const std::function<void(Simulation&)>& on_sample,
                              const Progress& progress) {
-  if (every <= 0) throw std::invalid_argument("dem: sampling interval must be a positive step count");
+  if (every <= 0)
+    throw std::invalid_argument("dem: sampling interval must be a positive step count");
   std::int64_t done = 0;
   while (done < steps) {
     const std::int64_t k = std::min(every, steps - done);
@@ -843,11 +972,14 @@ void Simulation::set_drag_force(double f) {
   if (!std::isfinite(f)) throw std::invalid_argument("dem: drag force must be finite");
   impl_->drag = f;
 }
-double Simulation::drag_force() const { return impl_->drag; }
+double Simulation::drag_force() const {
+  return impl_->drag;
+}
 
 void Simulation::set_external_force(std::int64_t id, double fx, double fy) {
   Impl& m = *impl_;
-  if (id < 0 || id >= m.n_mobile) throw std::invalid_argument("dem: external force on a particle that is not a mobile disk");
+  if (id < 0 || id >= m.n_mobile)
+    throw std::invalid_argument("dem: external force on a particle that is not a mobile disk");
   if (!m.has_external) {
     m.ext_fx.assign(m.n, 0.0);
     m.ext_fy.assign(m.n, 0.0);
@@ -861,16 +993,36 @@ void Simulation::stop_intruders() {
   for (auto& v : impl_->ivx) v = 0.0;
 }
 
-double Simulation::time() const { return impl_->time; }
-std::int64_t Simulation::step_count() const { return impl_->step; }
-double Simulation::dt() const { return impl_->dt; }
-int Simulation::n_intruders() const { return impl_->ni; }
-std::int64_t Simulation::n_mobile() const { return impl_->n_mobile; }
-double Simulation::intruder_x(int k) const { return impl_->ix.at(k) + static_cast<double>(impl_->iimage.at(k)) * impl_->lx; }
-double Simulation::intruder_vx(int k) const { return impl_->ivx.at(k); }
-double Simulation::intruder_fx(int k) const { return impl_->ifx.at(k); }
-double Simulation::intruder_fy(int k) const { return impl_->ify.at(k); }
-std::int64_t Simulation::neighbor_rebuilds() const { return impl_->rebuilds; }
+double Simulation::time() const {
+  return impl_->time;
+}
+std::int64_t Simulation::step_count() const {
+  return impl_->step;
+}
+double Simulation::dt() const {
+  return impl_->dt;
+}
+int Simulation::n_intruders() const {
+  return impl_->ni;
+}
+std::int64_t Simulation::n_mobile() const {
+  return impl_->n_mobile;
+}
+double Simulation::intruder_x(int k) const {
+  return impl_->ix.at(k) + static_cast<double>(impl_->iimage.at(k)) * impl_->lx;
+}
+double Simulation::intruder_vx(int k) const {
+  return impl_->ivx.at(k);
+}
+double Simulation::intruder_fx(int k) const {
+  return impl_->ifx.at(k);
+}
+double Simulation::intruder_fy(int k) const {
+  return impl_->ify.at(k);
+}
+std::int64_t Simulation::neighbor_rebuilds() const {
+  return impl_->rebuilds;
+}
 
 IntruderSample Simulation::sample_intruders() {
   Impl& m = *impl_;
@@ -927,7 +1079,8 @@ State Simulation::state() const {
   s.mass = m.mass;
   s.species = m.species;
   s.kind.assign(m.n, static_cast<std::int32_t>(Kind::Mobile));
-  for (std::int32_t i = static_cast<std::int32_t>(m.n_mobile); i < m.n; ++i) s.kind[i] = static_cast<std::int32_t>(Kind::Wall);
+  for (std::int32_t i = static_cast<std::int32_t>(m.n_mobile); i < m.n; ++i)
+    s.kind[i] = static_cast<std::int32_t>(Kind::Wall);
   if (m.p.rotation) {
     s.omega = m.omega;
     s.torque = m.torque;
@@ -956,14 +1109,17 @@ State Simulation::state() const {
     for (std::size_t q = 0; q < m.ic[k].cand.size(); ++q)
       if (m.ic[k].xi[q] != 0.0) s.springs.push_back({m.ic[k].cand[q], m.n + k, m.ic[k].xi[q]});
   std::sort(s.springs.begin(), s.springs.end(),
-            [](const TangentialSpring& a, const TangentialSpring& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+            [](const TangentialSpring& a, const TangentialSpring& b) {
+              return a.i != b.i ? a.i < b.i : a.j < b.j;
+            });
   return s;
 }
 
 std::vector<ContactRecord> Simulation::contacts() const {
   const Impl& m = *impl_;
   std::vector<ContactRecord> out;
-  auto fill = [&](ContactRecord& c, double dx, double dy, double rc, double cfx, double cfy, double cxi) {
+  auto fill = [&](ContactRecord& c, double dx, double dy, double rc, double cfx, double cfy,
+                  double cxi) {
     const double r = std::sqrt(dx * dx + dy * dy);
     const double nx = dx / r, ny = dy / r;
     c.branch_x = dx;

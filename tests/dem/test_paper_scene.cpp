@@ -151,10 +151,14 @@ TEST(PaperScene, GoldenHashIsIndependentOfThreadsAndRuns) {
 // lists are rebuilt during the run. Same rule as kGoldenHash.
 constexpr std::uint64_t kGoldenHashFlowing = 0x25056798d2743664ULL;
 
-std::uint64_t flowing_hash(int threads, std::int64_t steps) {
+constexpr std::uint64_t kGoldenHashFlowingSignLaw = 0xe0910985a809df95ULL;
+
+std::uint64_t flowing_hash(int threads, std::int64_t steps,
+                           BottomFriction law = BottomFriction::Implicit, bool rotation = true) {
   DynamicsParams p;
   p.drag_force = 6e-2;
-  p.rotation = true;
+  p.rotation = rotation;
+  p.bottom_friction = law;
   p.threads = threads;
   Simulation sim(paper_scene(), p, paper_packing().state);
   sim.run(steps);
@@ -165,9 +169,21 @@ std::uint64_t flowing_hash(int threads, std::int64_t steps) {
 TEST(PaperScene, GoldenHashOfFlowingRotatingBedIsIndependentOfThreads) {
   const std::uint64_t one = flowing_hash(1, 3000);
   const std::uint64_t two = flowing_hash(2, 3000);
-  std::printf("flowing state hash after 3000 steps: 0x%016llx\n", static_cast<unsigned long long>(one));
+  std::printf("flowing state hash after 3000 steps: 0x%016llx\n",
+              static_cast<unsigned long long>(one));
   EXPECT_EQ(one, two);
   EXPECT_EQ(one, kGoldenHashFlowing);
+}
+
+// The explicit sign law of bottom friction (the LAMMPS comparison uses it),
+// disks without rotation: the other kick and pair-loop variants.
+TEST(PaperScene, GoldenHashOfFlowingBedWithSignLawIsIndependentOfThreads) {
+  const std::uint64_t one = flowing_hash(1, 3000, BottomFriction::NaiveSign, false);
+  const std::uint64_t two = flowing_hash(2, 3000, BottomFriction::NaiveSign, false);
+  std::printf("sign-law state hash after 3000 steps: 0x%016llx\n",
+              static_cast<unsigned long long>(one));
+  EXPECT_EQ(one, two);
+  EXPECT_EQ(one, kGoldenHashFlowingSignLaw);
 }
 
 TEST(PaperScene, DragRunResumesBitIdentically) {
