@@ -6,6 +6,11 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
+# Instruction set of the DEM engine: x86-64-v3 (AVX2) where this CPU has it,
+# else the portable baseline. Both give the same bits (docs/performance.md);
+# `make ARCH= ...` forces the portable build (for a cluster whose nodes may
+# lack AVX2). Read when the build folder is first configured.
+ARCH ?= $(shell grep -qw avx2 /proc/cpuinfo 2>/dev/null && echo x86-64-v3)
 
 .PHONY: deps configure build test bench format clean figure-references
 .DEFAULT_GOAL := build
@@ -14,7 +19,7 @@ deps:
 	@./scripts/install-deps.sh
 
 $(BUILD_DIR)/build.ninja: CMakeLists.txt | deps
-	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DGRANUDRAG_ARCH=$(ARCH) $(CMAKE_FLAGS)
 
 configure: deps $(BUILD_DIR)/build.ninja
 

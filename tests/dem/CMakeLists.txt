@@ -11,9 +11,11 @@ granudrag_test(granudrag_dem_scene_tests
   LIBS granudrag_dem
   LABELS dem)
 
-# The x86-64-v3 (AVX2) build of the engine gives the portable build's golden
-# hashes (a second build folder; skipped on a CPU without AVX2).
-add_test(NAME dem.arch_x86_64_v3_bit_identical
-  COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-arch-build.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
-set_tests_properties(dem.arch_x86_64_v3_bit_identical PROPERTIES
+# The other instruction-set build of the engine (x86-64-v3 for a portable
+# main build, portable for an x86-64-v3 one) gives the same golden hashes
+# (a second build folder; skipped where the CPU has no AVX2).
+add_test(NAME dem.other_arch_build_bit_identical
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-arch-build.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+          "${GRANUDRAG_ARCH}")
+set_tests_properties(dem.other_arch_build_bit_identical PROPERTIES
   LABELS dem SKIP_RETURN_CODE 77 TIMEOUT 900)
