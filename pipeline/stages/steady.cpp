@@ -22,9 +22,10 @@
 // toward the other intruder(s) (upper: -F_y, lower: +F_y); an intruder on
 // the axis (one intruder, or the middle one of three) has no lift and its
 // mean F_y is reported as is.
+#include "analysis/steady.h"
+
 #include <cmath>
 
-#include "analysis/steady.h"
 #include "pipeline/dem_bridge.h"
 #include "pipeline/stages/stages.h"
 
@@ -77,16 +78,12 @@ class SteadyStage final : public Stage {
     }
 
     // A pair whose speed is still rising has a velocity series dominated by
-    // the trend, so the autocorrelation window does not converge and the
-    // classifier calls V "not resolved" (creeping) even at V ~ 0.04 d/t0 over
-    // hundreds of d. With Geweke failing upwards and the 95% interval above
-    // zero that run is moving and accelerating, not creeping.
+    // the trend, so the autocorrelation window does not converge; the
+    // classifier calls that run moving and accelerating (analysis/steady.h).
     const double z_crit = 1.96;
-    if (state == "creeping" && c.reason == analysis::StateReason::VelocityNotResolved &&
-        est.stationarity.z <= -z_crit && est.mean.ci_lo > 0.0) {
-      state = analysis::to_string(analysis::DragState::Moving);
+    if (state == "moving" && c.reason == analysis::StateReason::Accelerating &&
+        !c.velocity.reliable)
       reason = "accelerating (V still rising: its error is not reliable)";
-    }
     // Is V a steady speed? Checked in this order so the first failing
     // condition names the flag.
     std::string quality;

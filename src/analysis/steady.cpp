@@ -103,29 +103,40 @@ std::vector<double> velocity_from_positions(std::span<const double> x, double dt
 
 const char* to_string(DragState state) {
   switch (state) {
-    case DragState::Stuck: return "stuck";
-    case DragState::Creeping: return "creeping";
-    case DragState::Moving: return "moving";
+    case DragState::Stuck:
+      return "stuck";
+    case DragState::Creeping:
+      return "creeping";
+    case DragState::Moving:
+      return "moving";
   }
   return "unknown";
 }
 
 const char* to_string(StateReason reason) {
   switch (reason) {
-    case StateReason::NetDisplacementBelowThreshold: return "net displacement below threshold";
-    case StateReason::VelocityNotResolved: return "mean velocity not resolved from zero";
-    case StateReason::Decelerating: return "non-stationary, decelerating";
-    case StateReason::SteadyVelocity: return "steady velocity";
-    case StateReason::Accelerating: return "non-stationary, accelerating";
+    case StateReason::NetDisplacementBelowThreshold:
+      return "net displacement below threshold";
+    case StateReason::VelocityNotResolved:
+      return "mean velocity not resolved from zero";
+    case StateReason::Decelerating:
+      return "non-stationary, decelerating";
+    case StateReason::SteadyVelocity:
+      return "steady velocity";
+    case StateReason::Accelerating:
+      return "non-stationary, accelerating";
   }
   return "unknown";
 }
 
 const char* to_string(StopVerdict verdict) {
   switch (verdict) {
-    case StopVerdict::Continue: return "continue";
-    case StopVerdict::Converged: return "converged";
-    case StopVerdict::Stuck: return "stuck";
+    case StopVerdict::Continue:
+      return "continue";
+    case StopVerdict::Converged:
+      return "converged";
+    case StopVerdict::Stuck:
+      return "stuck";
   }
   return "unknown";
 }
@@ -142,9 +153,17 @@ Classification classify_drag(std::span<const double> x, double dt,
   if (std::fabs(out.displacement) < options.stuck_displacement) {
     out.state = DragState::Stuck;
     out.reason = StateReason::NetDisplacementBelowThreshold;
-  } else if (!out.velocity.reliable || !(out.velocity.ci_lo > 0.0)) {
+  } else if (!(out.velocity.ci_lo > 0.0)) {
     out.state = DragState::Creeping;
     out.reason = StateReason::VelocityNotResolved;
+  } else if (!out.velocity.reliable) {
+    // A speed still rising makes the velocity series a trend, whose
+    // autocorrelation window never converges: the error is unreliable even
+    // at V many times its error bar. With Geweke failing upwards and the
+    // interval above zero that run is moving and accelerating, not creeping.
+    const bool rising = !out.stationarity.pass && out.stationarity.z < 0.0;
+    out.state = rising ? DragState::Moving : DragState::Creeping;
+    out.reason = rising ? StateReason::Accelerating : StateReason::VelocityNotResolved;
   } else if (!out.stationarity.pass && out.stationarity.z > 0.0) {
     out.state = DragState::Creeping;
     out.reason = StateReason::Decelerating;

@@ -83,11 +83,13 @@ enum class DragState { Stuck, Creeping, Moving };
 // Why the classifier chose the state.
 enum class StateReason {
   NetDisplacementBelowThreshold,  // Stuck
-  VelocityNotResolved,            // Creeping: the CI of V contains 0 (or V <= 0)
+  VelocityNotResolved,            // Creeping: the CI of V contains 0 (or V <= 0),
+                                  // or its error is unreliable with no upward trend
   Decelerating,                   // Creeping: Geweke fails with z > +z_crit
   SteadyVelocity,                 // Moving, Geweke passes
-  Accelerating,                   // Moving, Geweke fails with z < -z_crit
-                                  // (V resolved; still relaxing upwards)
+  Accelerating,                   // Moving, Geweke fails with z < -z_crit and the
+                                  // CI of V is above 0 (still relaxing upwards;
+                                  // the error may be unreliable under the trend)
 };
 
 const char* to_string(DragState state);
