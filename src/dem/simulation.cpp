@@ -34,7 +34,8 @@
 // disk ids per thread, explicit barriers between the phases
 //   A kick + drift (+ displacement for the Verlet skin)
 //   B neighbour rebuild when a disk may have moved half the skin
-//   C disk-disk pair forces (one per pair, into pair arrays)
+//   C disk-disk pair forces (one per pair, into pair arrays; each thread an
+//     equal share of the pairs)
 //   D intruder-disk pair forces (one thread; ~100 pairs per intruder)
 //   E per-disk gather in ascending partner id, then the second half kick
 // No floating-point sum depends on the thread count.
@@ -308,7 +309,7 @@ struct Simulation::Impl {
   void rebuild_disks();  // collective
   void rebuild_intruders();
   template <bool kRot>
-  void pair_forces(std::int32_t i0, std::int32_t i1, ThreadSlot& slot);
+  void pair_forces(int tid, int nt, ThreadSlot& slot);
   template <bool kRot>
   void intruder_forces(int& overlap_flag);
   template <bool kRot>
@@ -663,10 +664,17 @@ int disk_pair_loop(std::int32_t q0, std::int32_t q1, const std::int32_t* __restr
   return flag;
 }
 
+// Thread tid of nt takes an equal share of the pairs (not of the rows: row i
+// holds only partners j > i, so with ids in random spatial order the first
+// half of the rows holds three quarters of the pairs). Each pair's result
+// does not depend on who computes it.
 template <bool kRot>
-void Simulation::Impl::pair_forces(std::int32_t i0, std::int32_t i1, ThreadSlot& slot) {
+void Simulation::Impl::pair_forces(int tid, int nt, ThreadSlot& slot) {
+  const std::int64_t pairs = static_cast<std::int64_t>(list.pairs());
+  const auto q0 = static_cast<std::int32_t>(pairs * tid / nt);
+  const auto q1 = static_cast<std::int32_t>(pairs * (tid + 1) / nt);
   slot.overlap_flag = disk_pair_loop<kRot>(
-      list.row_start[i0], list.row_start[i1], list.owner.data(), list.nbr.data(), x.data(),
+      q0, q1, list.owner.data(), list.nbr.data(), x.data(),
       y.data(), radius.data(), vpx.data(), vpy.data(), vhx.data(), vhy.data(),
       kRot ? omp.data() : nullptr, kRot ? omh.data() : nullptr, xi.data(), pfx.data(), pfy.data(),
       kRot ? pft.data() : nullptr, law, lx, half_lx, dt, overlap_limit);
@@ -826,7 +834,7 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
         }
       }
       // C + D: pair forces.
-      pair_forces<kRot>(i0, i1, slot);
+      pair_forces<kRot>(tid, nt, slot);
 #pragma omp single
       {
         intruder_overlap = 0;
@@ -919,7 +927,7 @@ void Simulation::Impl::initial_forces() {
   int flag = 0;
   auto body = [&](auto rot) {
     constexpr bool kRot = decltype(rot)::value;
-    pair_forces<kRot>(0, n, slot);
+    pair_forces<kRot>(0, 1, slot);
     intruder_forces<kRot>(flag);
     // Gather without kicking: reuse gather_kick on a copy of the velocities.
     std::vector<double> keep_vx = vx, keep_vy = vy, keep_om = omega;

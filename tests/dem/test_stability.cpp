@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <string>
 
@@ -133,7 +134,11 @@ TEST(Stability, LongDragAcrossThePeriodicBoundary) {
   const State s0 = sim.state();
   const std::int64_t n_mobile = sim.n_mobile();
   const std::int64_t n_wall = wall_count(scene);
-  const std::int64_t steps = 1000000;
+  // 10^6 steps inside `make test`; GRANUDRAG_LONG_RUN_STEPS=10000000 runs
+  // the 10^7-step version (docs/stability.md).
+  const char* env_steps = std::getenv("GRANUDRAG_LONG_RUN_STEPS");
+  const std::int64_t steps = env_steps ? std::atoll(env_steps) : 1000000;
+  ASSERT_GE(steps, 1000000) << "GRANUDRAG_LONG_RUN_STEPS below 10^6";
   double max_spring_excess = 0.0;
   sim.run_sampled(steps, 100000, [&](Simulation& s) {
     for (const ContactRecord& c : s.contacts())
@@ -152,7 +157,7 @@ TEST(Stability, LongDragAcrossThePeriodicBoundary) {
   // The intruder travelled many box widths; its unwrapped coordinate wraps
   // to its stored one to rounding of the unwrapped value.
   const double travelled = sim.intruder_x(0) - s0.x[n_mobile + n_wall];
-  EXPECT_GT(travelled, 20.0 * scene.lx) << "the intruder did not cross the boundary often";
+  EXPECT_GT(travelled, 20.0 * scene.lx * static_cast<double>(steps) / 1e6) << "the intruder did not cross the boundary often";
   const double xu = sim.intruder_x(0);
   double wrapped = xu - scene.lx * std::floor((xu + 0.5 * scene.lx) / scene.lx);
   double stored = s1.x[n_mobile + n_wall];
