@@ -72,6 +72,18 @@ InstabilityError::InstabilityError(std::int64_t step, std::int64_t particle,
 
 namespace {
 
+// Whether the build vectorises the hot loops (x86-64-v3). There every
+// element computes both outcomes and a mask selects one; the portable build
+// runs the loops one element at a time, and there a branch that skips the
+// discarded work (the square root and division of an open pair or a stuck
+// disk) is cheaper. Both give the same values; the golden-hash tests run in
+// both builds.
+#if defined(__AVX2__)
+constexpr bool kVectorisedLoops = true;
+#else
+constexpr bool kVectorisedLoops = false;
+#endif
+
 // Implicit Coulomb friction with velocity budget `budget` = mu_b g h: the
 // disk stops exactly when |v| <= budget, else |v| loses budget. Both
 // outcomes are computed and selected (a resting disk's discarded scale may
@@ -79,6 +91,13 @@ namespace {
 [[gnu::always_inline]] inline void bottom_friction_stick(double& vx, double& vy, double budget) {
   const double s2 = vx * vx + vy * vy;
   const bool stuck = s2 <= budget * budget;
+  if constexpr (!kVectorisedLoops) {
+    if (stuck) {  // scalar code: skip the square root and division
+      vx = 0.0;
+      vy = 0.0;
+      return;
+    }
+  }
   const double scale = 1.0 - budget / std::sqrt(s2);
   vx = select(stuck, 0.0, vx * scale);
   vy = select(stuck, 0.0, vy * scale);
@@ -639,6 +658,19 @@ int disk_pair_loop(std::int32_t q0, std::int32_t q1, const std::int32_t* __restr
   for (std::int32_t q = q0; q < q1; ++q) {
     const std::int32_t i = own[q], j = nb[q];
     const double ri = R[i], rj = R[j];
+    if constexpr (!kVectorisedLoops) {
+      // Scalar code: an open pair is zero force and a zero spring, without
+      // the square root and division (the values evaluate_pair selects).
+      const double ddx = minimum_image(X[i] - X[j], box, half_box), ddy = Y[i] - Y[j];
+      const double rc = ri + rj;
+      if (ddx * ddx + ddy * ddy >= rc * rc) {
+        pxi[q] = 0.0;
+        ofx[q] = 0.0;
+        ofy[q] = 0.0;
+        if constexpr (kRot) oft[q] = 0.0;
+        continue;
+      }
+    }
     PairInput in;
     in.dx = minimum_image(X[i] - X[j], box, half_box);
     in.dy = Y[i] - Y[j];
