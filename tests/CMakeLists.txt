@@ -10,10 +10,13 @@ function(granudrag_test name)
   target_compile_definitions(${name} PRIVATE
     GRANUDRAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GRANUDRAG_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  # OMP_WAIT_POLICY=passive: ctest runs tests side by side on few cores, and
+  # a team whose threads spin at the barriers collapses when another test
+  # holds a core (docs/performance.md). Results do not depend on it.
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
     DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS "${T_LABELS}")
+    PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endfunction()
 
 foreach(sub model io pipeline dem analysis render figures paper slurm)
