@@ -13,6 +13,10 @@
 //                  (b) small-small restitution against exp(-pi), averaged
 //                  and worst over contact-onset phases (the driver of
 //                  tests/dem/collision_util.h, rewritten without gtest).
+//                  (c) V of the paper scene against dt (--scene-cache: the
+//                  cache of configs/convergence.yaml).
+//                  (d) F_Y against dt, t_c/10 ... t_c/400 (--yield-cache:
+//                  the cache of configs/convergence-yield.yaml).
 //   2 runlength    standard error of V from prefixes of the long drag time
 //                  series in the cache (MSER-5 + Sokal, as the steady stage),
 //                  wall time = the run's sidecar wall_seconds x prefix share.
@@ -31,7 +35,8 @@
 // Studies 2-5 read a pipeline cache read-only (accuracy_util.h); a study
 // whose artifacts are missing is reported and skipped.
 //
-//   bench_accuracy [quick] [--out DIR] [--cache DIR] [--only STUDY]
+//   bench_accuracy [quick] [--out DIR] [--cache DIR] [--scene-cache DIR]
+//                  [--yield-cache DIR] [--only STUDY]
 //     quick: fewer states, frames and phases (about a minute); the full
 //     version stays under ten minutes on one core. Defaults: --out
 //     out/accuracy, --cache cache (relative to the working directory).
@@ -77,6 +82,7 @@ struct Options {
   fs::path cache = "cache";
   std::string only;      // run one study ("" = all)
   fs::path scene_cache;  // cache of configs/convergence.yaml (study 1c; "" = skipped)
+  fs::path yield_cache;  // cache of configs/convergence-yield.yaml (study 1d; "" = skipped)
 };
 
 std::string order_text(double p) {
@@ -1216,6 +1222,91 @@ void study_yield(const Options& o, const CacheReader& cache) {
       "cumulative probe wall time (s)", "(F_{hi} - F_{lo}) / F_Y", series);
 }
 
+// ------------------------------------------------ 1d. F_Y against the time step
+
+// The yield searches of configs/convergence-yield.yaml (cache passed with
+// --yield-cache): one per time step. The time step of a search is the `dt` of
+// the drag run behind its first probe. Error: |F_Y(dt) - F_Y(ref)| / F_Y(ref)
+// with ref the smallest dt, plotted against the wall time of the search and
+// everything upstream of it; each search's own bracket (F_hi - F_lo) / F_Y is
+// the resolution, written beside it.
+void study_yield_timestep(const Options& o) {
+  std::printf("== 1d F_Y against the time step\n");
+  if (o.yield_cache.empty()) {
+    std::printf("  run configs/convergence-yield.yaml and pass its cache with --yield-cache\n");
+    return;
+  }
+  const CacheReader cache(o.yield_cache);
+  struct Row {
+    double dt, f_lo, f_hi, f_y, wall;
+  };
+  std::vector<Row> rows;
+  for (const auto& path : cache.artifacts("yield")) {
+    const auto y = CacheReader::load(path);
+    if (!y || !y->has_attribute("probe_keys")) continue;
+    const auto m = CacheReader::json_attribute(path, "granudrag_manifest");
+    if (m["params"].value("yield.relative_width", 0.0) != 0.02) continue;
+    const std::string keys = y->attribute("probe_keys");
+    const std::string first = keys.substr(0, keys.find(','));
+    // steady -> drag: the drag run of the first probe holds dt.
+    const auto sm =
+        CacheReader::json_attribute(cache.artifact("steady", first), "granudrag_manifest");
+    if (!sm.is_object() || !sm.contains("upstream") || !sm["upstream"].contains("drag")) continue;
+    const auto drag =
+        CacheReader::load(cache.artifact("drag", sm["upstream"]["drag"].get<std::string>()));
+    if (!drag) continue;
+    std::set<std::string> seen;
+    double wall = cache.chain_wall_seconds("yield", path.stem().string(), seen);
+    {
+      std::string cur;
+      for (char c : keys + ",") {
+        if (c == ',') {
+          if (!cur.empty()) wall += cache.chain_wall_seconds("steady", cur, seen);
+          cur.clear();
+        } else {
+          cur += c;
+        }
+      }
+    }
+    rows.push_back(
+        {drag->scalar("dt"), y->scalar("F_lo"), y->scalar("F_hi"), y->scalar("F_Y"), wall});
+  }
+  if (rows.size() < 2) {
+    std::printf("  fewer than two searches with yield.relative_width 0.02 in %s: skipped\n",
+                cache.root().c_str());
+    return;
+  }
+  std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.dt > b.dt; });
+  const Row& ref = rows.back();
+  const double tc = 3.14159265358979323846;  // t_c of the small-small pair, t0
+  CsvTable t({"tc_over_dt", "dt_t0", "F_lo", "F_hi", "F_Y", "relative_bracket", "error_vs_finest",
+              "wall_s"});
+  PlotSeries s;
+  s.label = "F_Y (\\mu_b = 0.2, \\Delta = 15d): error against the finest dt";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Row& r = rows[i];
+    const double err = std::fabs(r.f_y - ref.f_y) / ref.f_y;
+    const double bracket = (r.f_hi - r.f_lo) / r.f_y;
+    t.row({CsvTable::num(tc / r.dt), CsvTable::num(r.dt), CsvTable::num(r.f_lo),
+           CsvTable::num(r.f_hi), CsvTable::num(r.f_y), CsvTable::num(bracket), CsvTable::num(err),
+           CsvTable::num(r.wall)});
+    std::printf(
+        "  dt = t_c/%.0f: F_Y in (%.5f, %.5f], midpoint %.5f, bracket %.1f%%, |F_Y - "
+        "F_Y(t_c/%.0f)| / F_Y = %.2f%%, %.0f s\n",
+        tc / r.dt, r.f_lo, r.f_hi, r.f_y, 100 * bracket, tc / ref.dt, 100 * err, r.wall);
+    if (&r != &ref) {
+      s.cost.push_back(r.wall);
+      s.error.push_back(err > 0 ? err : std::nan(""));
+      if (std::fabs(tc / r.dt - 50.0) < 0.5) s.default_index = static_cast<int>(s.cost.size()) - 1;
+    }
+  }
+  t.write(o.out / "yield_timestep.csv");
+  bench::plot_error_against_cost(o.out / "yield_timestep.png",
+                                 "F_Y against the time step (t_c/10 ... t_c/400; marked: t_c/50)",
+                                 "wall time of the search (s)", "|F_Y - F_Y(finest dt)| / F_Y",
+                                 {s});
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -1232,11 +1323,12 @@ int main(int argc, char** argv) {
       o.only = argv[++i];
     else if (a == "--scene-cache" && i + 1 < argc)
       o.scene_cache = argv[++i];
+    else if (a == "--yield-cache" && i + 1 < argc)
+      o.yield_cache = argv[++i];
     else {
-      std::fprintf(
-          stderr,
-          "usage: bench_accuracy [quick] [--out DIR] [--cache DIR] [--scene-cache DIR] [--only "
-          "timestep|runlength|coarsegrain|airy|yield]\n");
+      std::fprintf(stderr,
+                   "usage: bench_accuracy [quick] [--out DIR] [--cache DIR] [--scene-cache DIR] "
+                   "[--yield-cache DIR] [--only timestep|runlength|coarsegrain|airy|yield]\n");
       return 2;
     }
   }
@@ -1250,6 +1342,7 @@ int main(int argc, char** argv) {
     if (want("timestep")) {
       study_timestep(o);
       study_timestep_scene(o);
+      study_yield_timestep(o);
     }
     if (want("runlength")) study_runlength(o, cache);
     if (want("coarsegrain")) study_coarsegrain(o, cache);
