@@ -1276,35 +1276,49 @@ void study_yield_timestep(const Options& o) {
                 cache.root().c_str());
     return;
   }
-  std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.dt > b.dt; });
+  std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) {
+    return a.dt != b.dt ? a.dt > b.dt : a.wall < b.wall;
+  });
+  // With rotating disks the automatic step is capped at t_c/37.7 (the
+  // tangential dashpot bound, docs/stability.md), so the coarser requests run
+  // at that step: the same search, kept once (the cheaper run).
+  rows.erase(std::unique(rows.begin(), rows.end(),
+                         [](const Row& a, const Row& b) { return a.dt == b.dt; }),
+             rows.end());
   const Row& ref = rows.back();
   const double tc = 3.14159265358979323846;  // t_c of the small-small pair, t0
-  CsvTable t({"tc_over_dt", "dt_t0", "F_lo", "F_hi", "F_Y", "relative_bracket", "error_vs_finest",
-              "wall_s"});
+  // Each F_Y is known to its bracket only, so the error plotted is the bound
+  // |F_Y(dt) - F_Y(ref)| <= |midpoint difference| + both half-brackets.
+  CsvTable t({"tc_over_dt", "dt_t0", "F_lo", "F_hi", "F_Y", "relative_bracket",
+              "midpoint_difference_vs_finest", "error_bound_vs_finest", "wall_s"});
   PlotSeries s;
-  s.label = "F_Y (\\mu_b = 0.2, \\Delta = 15d): error against the finest dt";
+  s.label = "F_Y (\\mu_b = 0.2, \\Delta = 15d): bound on the error against the finest dt";
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Row& r = rows[i];
-    const double err = std::fabs(r.f_y - ref.f_y) / ref.f_y;
+    const double diff = std::fabs(r.f_y - ref.f_y) / ref.f_y;
+    const double bound =
+        (std::fabs(r.f_y - ref.f_y) + 0.5 * (r.f_hi - r.f_lo) + 0.5 * (ref.f_hi - ref.f_lo)) /
+        ref.f_y;
     const double bracket = (r.f_hi - r.f_lo) / r.f_y;
     t.row({CsvTable::num(tc / r.dt), CsvTable::num(r.dt), CsvTable::num(r.f_lo),
-           CsvTable::num(r.f_hi), CsvTable::num(r.f_y), CsvTable::num(bracket), CsvTable::num(err),
-           CsvTable::num(r.wall)});
+           CsvTable::num(r.f_hi), CsvTable::num(r.f_y), CsvTable::num(bracket), CsvTable::num(diff),
+           CsvTable::num(bound), CsvTable::num(r.wall)});
     std::printf(
-        "  dt = t_c/%.0f: F_Y in (%.5f, %.5f], midpoint %.5f, bracket %.1f%%, |F_Y - "
-        "F_Y(t_c/%.0f)| / F_Y = %.2f%%, %.0f s\n",
-        tc / r.dt, r.f_lo, r.f_hi, r.f_y, 100 * bracket, tc / ref.dt, 100 * err, r.wall);
-    if (&r != &ref) {
+        "  dt = t_c/%.1f: F_Y in (%.5f, %.5f], midpoint %.5f, bracket %.1f%%, midpoint difference "
+        "to t_c/%.0f %.2f%%, error bound %.2f%%, %.0f s\n",
+        tc / r.dt, r.f_lo, r.f_hi, r.f_y, 100 * bracket, tc / ref.dt, 100 * diff, 100 * bound,
+        r.wall);
+    if (i + 1 < rows.size()) {
       s.cost.push_back(r.wall);
-      s.error.push_back(err > 0 ? err : std::nan(""));
+      s.error.push_back(bound);
       if (std::fabs(tc / r.dt - 50.0) < 0.5) s.default_index = static_cast<int>(s.cost.size()) - 1;
     }
   }
   t.write(o.out / "yield_timestep.csv");
   bench::plot_error_against_cost(o.out / "yield_timestep.png",
-                                 "F_Y against the time step (t_c/10 ... t_c/400; marked: t_c/50)",
-                                 "wall time of the search (s)", "|F_Y - F_Y(finest dt)| / F_Y",
-                                 {s});
+                                 "F_Y against the time step (t_c/37.7 ... t_c/400; marked: t_c/50)",
+                                 "wall time of the search (s)",
+                                 "bound on |F_Y - F_Y(finest dt)| / F_Y", {s});
 }
 
 }  // namespace
@@ -1326,9 +1340,10 @@ int main(int argc, char** argv) {
     else if (a == "--yield-cache" && i + 1 < argc)
       o.yield_cache = argv[++i];
     else {
-      std::fprintf(stderr,
-                   "usage: bench_accuracy [quick] [--out DIR] [--cache DIR] [--scene-cache DIR] "
-                   "[--yield-cache DIR] [--only timestep|runlength|coarsegrain|airy|yield]\n");
+      std::fprintf(
+          stderr,
+          "usage: bench_accuracy [quick] [--out DIR] [--cache DIR] [--scene-cache DIR] "
+          "[--yield-cache DIR] [--only timestep|yield_dt|runlength|coarsegrain|airy|yield]\n");
       return 2;
     }
   }
@@ -1344,6 +1359,7 @@ int main(int argc, char** argv) {
       study_timestep_scene(o);
       study_yield_timestep(o);
     }
+    if (o.only == "yield_dt") study_yield_timestep(o);
     if (want("runlength")) study_runlength(o, cache);
     if (want("coarsegrain")) study_coarsegrain(o, cache);
     if (want("airy")) study_airy(o, cache);
