@@ -4,8 +4,9 @@
 # step gets its own pack -> equilibrate -> yield chain (the time step is a
 # dynamics key). Run with
 #   granudrag run configs/convergence-yield.yaml --target yield_dt --cache DIR --jobs 2
-# then `granudrag report`-style numbers come from `granudrag show` of each
-# yield artifact (docs/accuracy.md lists the command).
+#   bench_accuracy --only yield_dt --yield-cache DIR
+# (docs/accuracy.md, study 1d: the table, the figure and the run time). With
+# rotating disks the two coarsest requests are capped at t_c/37.7.
 extends: paper.yaml
 experiments:
   yield_dt:
