@@ -163,6 +163,25 @@ void dispatch_kick(BottomFriction law, bool external, F&& f) {
   return (std::bit_cast<std::uint64_t>(v) & kExp) != kExp;
 }
 
+// Acceleration of disk i from its gathered contact force and, where set,
+// its external force (every force but the bottom friction).
+template <bool kExternal>
+[[gnu::always_inline]] inline void disk_acceleration(std::int32_t i, const double* __restrict fx,
+                                                     const double* __restrict fy,
+                                                     const double* __restrict ext_fx,
+                                                     const double* __restrict ext_fy,
+                                                     const double* __restrict inv_mass, double& ax,
+                                                     double& ay) {
+  ax = fx[i];
+  ay = fy[i];
+  if constexpr (kExternal) {
+    ax += ext_fx[i];
+    ay += ext_fy[i];
+  }
+  ax *= inv_mass[i];
+  ay *= inv_mass[i];
+}
+
 // Phase A for mobile disks [i0, i1): the first half kick to v(t+dt/2), the
 // full-step prediction v~ (a second half kick with the same acceleration),
 // the drift, and the largest squared displacement since the last list
@@ -179,13 +198,8 @@ std::int64_t kick_drift_loop(std::int32_t i0, std::int32_t i1, const double* __r
                              const double box, const double half_box) {
   std::int64_t maxbits = 0;
   for (std::int32_t i = i0; i < i1; ++i) {
-    double ax = fx[i], ay = fy[i];
-    if constexpr (kExternal) {
-      ax += ext_fx[i];
-      ay += ext_fy[i];
-    }
-    ax *= inv_mass[i];
-    ay *= inv_mass[i];
+    double ax, ay;
+    disk_acceleration<kExternal>(i, fx, fy, ext_fx, ext_fy, inv_mass, ax, ay);
     double hx = vx[i], hy = vy[i];
     half_kick<kLaw>(hx, hy, ax, ay, h, friction);
     double px = hx, py = hy;
@@ -224,13 +238,8 @@ int kick_loop(std::int32_t i0, std::int32_t i1, const double* __restrict fx,
   int bad = 0;
   for (std::int32_t i = i0; i < i1; ++i) {
     const double sx = fx[i], sy = fy[i];
-    double ax = sx, ay = sy;
-    if constexpr (kExternal) {
-      ax += ext_fx[i];
-      ay += ext_fy[i];
-    }
-    ax *= inv_mass[i];
-    ay *= inv_mass[i];
+    double ax, ay;
+    disk_acceleration<kExternal>(i, fx, fy, ext_fx, ext_fy, inv_mass, ax, ay);
     double nvx = vhx[i], nvy = vhy[i];
     half_kick<kLaw>(nvx, nvy, ax, ay, h, friction);
     vx[i] = nvx;
@@ -706,10 +715,10 @@ void Simulation::Impl::pair_forces(int tid, int nt, ThreadSlot& slot) {
   const auto q0 = static_cast<std::int32_t>(pairs * tid / nt);
   const auto q1 = static_cast<std::int32_t>(pairs * (tid + 1) / nt);
   slot.overlap_flag = disk_pair_loop<kRot>(
-      q0, q1, list.owner.data(), list.nbr.data(), x.data(),
-      y.data(), radius.data(), vpx.data(), vpy.data(), vhx.data(), vhy.data(),
-      kRot ? omp.data() : nullptr, kRot ? omh.data() : nullptr, xi.data(), pfx.data(), pfy.data(),
-      kRot ? pft.data() : nullptr, law, lx, half_lx, dt, overlap_limit);
+      q0, q1, list.owner.data(), list.nbr.data(), x.data(), y.data(), radius.data(), vpx.data(),
+      vpy.data(), vhx.data(), vhy.data(), kRot ? omp.data() : nullptr, kRot ? omh.data() : nullptr,
+      xi.data(), pfx.data(), pfy.data(), kRot ? pft.data() : nullptr, law, lx, half_lx, dt,
+      overlap_limit);
 }
 
 // Serial. Intruder k is "i" of each pair (n points from the disk to the

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <vector>
 
+#include "../dem/dem_test_util.h"
 #include "analysis/steady.h"
 #include "dem/dem.h"
 
@@ -32,13 +33,7 @@ struct Trajectory {
 };
 
 Trajectory lone_disk(double force, dem::BottomFriction law, double t_end) {
-  dem::Scene scene;
-  scene.lx = 50.0;
-  scene.ly = 50.0;
-  scene.n_small = 1;
-  scene.n_large = 0;
-  scene.walls = false;
-  scene.n_intruders = 0;
+  const dem::Scene scene = dem::test::open_scene(50.0, 50.0, 1, 0);
   const dem::State start = dem::make_state(scene, {{-20.0, 0.0, false}});
   dem::DynamicsParams p;
   p.bottom_friction = law;
