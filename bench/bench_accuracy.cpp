@@ -349,23 +349,21 @@ void study_timestep(const Options& o) {
 // t_c/25, t_c/50, t_c/100) in their own cache: V as the steady stage gets it
 // (MSER-5 cut, Sokal error) and V over the fixed window 500 ... 1000 t0, so
 // that every time step is averaged over the same stretch of the transient.
-void study_timestep_scene(const Options& o) {
-  if (o.scene_cache.empty()) {
-    std::printf(
-        "  (c) paper scene: run configs/convergence.yaml and pass its cache with --scene-cache\n");
-    return;
-  }
-  const CacheReader cache(o.scene_cache);
+// One form of study 1c: the drag runs of exactly `run_length` t0 at F = 0.05,
+// V from the steady stage's estimate and over [window_start, run_length].
+// With `plot`, the error of the window V against the finest dt's, against
+// the run's wall time, as <out>/<name>.png.
+void timestep_scene_runs(const CacheReader& cache, const Options& o, double run_length,
+                         double window_start, const std::string& name, bool plot) {
   struct Row {
     double tc_fraction, dt, V, se, transient, Vw, sew, wall, psteps;
   };
   std::vector<Row> rows;
-  const double window_start = 500.0;  // t0
   for (const auto& path : cache.artifacts("drag")) {
     const auto m = CacheReader::json_attribute(path, "granudrag_manifest");
     if (!m.is_object() || !m.contains("params")) continue;
     const auto& p = m["params"];
-    if (p.value("drag.max_time", 0.0) != 1000.0 || p.value("drag.force", 0.0) != 0.05) continue;
+    if (p.value("drag.max_time", 0.0) != run_length || p.value("drag.force", 0.0) != 0.05) continue;
     const auto d = CacheReader::load(path);
     if (!d) continue;
     const double sample_dt = d->scalar("sample_dt"), dt = d->scalar("dt");
@@ -384,19 +382,23 @@ void study_timestep_scene(const Options& o) {
                     cache.wall_seconds("drag", path.stem().string()),
                     particles * static_cast<double>(n - 1) * sample_dt / dt});
   }
+  if (rows.empty()) return;
   std::sort(rows.begin(), rows.end(),
             [](const Row& a, const Row& b) { return a.tc_fraction > b.tc_fraction; });
+  const std::string window = fmt(window_start, 5) + ".." + fmt(run_length, 5) + " t0";
   CsvTable t({"tc_fraction", "dt_t0", "V_steady", "V_steady_error", "transient_t0",
-              "V_window_500_1000", "V_window_error", "drag_wall_s", "particle_steps"});
+              "window_start_t0", "window_end_t0", "V_window", "V_window_error", "drag_wall_s",
+              "particle_steps"});
   for (const Row& r : rows) {
     t.row({CsvTable::num(r.tc_fraction), CsvTable::num(r.dt), CsvTable::num(r.V),
-           CsvTable::num(r.se), CsvTable::num(r.transient), CsvTable::num(r.Vw),
-           CsvTable::num(r.sew), CsvTable::num(r.wall), CsvTable::num(r.psteps)});
+           CsvTable::num(r.se), CsvTable::num(r.transient), CsvTable::num(window_start),
+           CsvTable::num(run_length), CsvTable::num(r.Vw), CsvTable::num(r.sew),
+           CsvTable::num(r.wall), CsvTable::num(r.psteps)});
     std::printf(
-        "  (c) dt = t_c/%.0f: V = %.5f +- %.5f (steady stage, cut %.0f t0), V(500..1000 t0) = %.5f "
-        "+- %.5f, "
-        "drag %.1f s, %.3g particle-steps\n",
-        1.0 / r.tc_fraction, r.V, r.se, r.transient, r.Vw, r.sew, r.wall, r.psteps);
+        "  (c) %.0f t0 runs, dt = t_c/%.0f: V = %.5f +- %.5f (steady stage, cut %.0f t0), V(%s) = "
+        "%.5f +- %.5f, drag %.1f s, %.3g particle-steps\n",
+        run_length, 1.0 / r.tc_fraction, r.V, r.se, r.transient, window.c_str(), r.Vw, r.sew,
+        r.wall, r.psteps);
   }
   for (std::size_t i = 1; i < rows.size(); ++i) {
     const double diff = rows[i].Vw - rows[i - 1].Vw;
@@ -404,7 +406,35 @@ void study_timestep_scene(const Options& o) {
     std::printf("  (c) V(t_c/%.0f) - V(t_c/%.0f) = %+.5f = %.1f combined standard errors\n",
                 1.0 / rows[i].tc_fraction, 1.0 / rows[i - 1].tc_fraction, diff, diff / sd);
   }
-  if (!rows.empty()) t.write(o.out / "timestep_scene.csv");
+  t.write(o.out / (name + ".csv"));
+  if (!plot || rows.size() < 2) return;
+  const Row& ref = rows.back();
+  PlotSeries err, stat;
+  err.label = "|V(dt) - V(t_c/" + fmt(1.0 / ref.tc_fraction, 3) + ")| / V, V over " + window;
+  stat.label = "combined standard error of that difference / V";
+  for (std::size_t i = 0; i + 1 < rows.size(); ++i) {
+    err.cost.push_back(rows[i].wall);
+    err.error.push_back(std::fabs(rows[i].Vw - ref.Vw) / ref.Vw);
+    stat.cost.push_back(rows[i].wall);
+    stat.error.push_back(std::hypot(rows[i].sew, ref.sew) / ref.Vw);
+    if (std::fabs(1.0 / rows[i].tc_fraction - 50.0) < 0.5) {
+      err.default_index = static_cast<int>(err.cost.size()) - 1;
+    }
+  }
+  bench::plot_error_against_cost(
+      o.out / (name + ".png"), "Steady V of the paper scene (F = 0.05) against the time step",
+      "wall time of the drag run (s)", "relative difference of V", {err, stat});
+}
+
+void study_timestep_scene(const Options& o) {
+  if (o.scene_cache.empty()) {
+    std::printf(
+        "  (c) paper scene: run configs/convergence.yaml and pass its cache with --scene-cache\n");
+    return;
+  }
+  const CacheReader cache(o.scene_cache);
+  timestep_scene_runs(cache, o, 1000.0, 500.0, "timestep_scene", false);
+  timestep_scene_runs(cache, o, 16000.0, 8000.0, "timestep_scene_long", true);
 }
 
 // ----------------------------------------------------------- 2. run length

@@ -17,3 +17,17 @@ experiments:
         max_time: 1000.0
     grid:
       integration.tc_fraction: [0.04, 0.02, 0.01]
+  # Study 1c, long form: the same force and chain, every drag run exactly
+  # 16000 t0, V read over 8000-16000 t0 (after the transient of ~8000 t0 at
+  # F = 0.05), at t_c/50 ... t_c/400. Run with
+  #   granudrag run configs/convergence.yaml --target dt_convergence_long --cache DIR --jobs 2
+  dt_convergence_long:
+    description: "V at F = 0.05 over 8000-16000 t0 against the time step (t_c/50 ... t_c/400)"
+    target: steady
+    fixed:
+      drag:
+        force: 0.05
+        min_time: 16000.0
+        max_time: 16000.0
+    grid:
+      integration.tc_fraction: [0.02, 0.01, 0.005, 0.0025]
