@@ -28,14 +28,14 @@ enum class TruncationMethod {
 
 struct TruncationOptions {
   TruncationMethod method = TruncationMethod::MSER5;
-  std::size_t mser_batch = 5;       // MSER batch size (5 gives MSER-5)
-  double max_fraction = 0.5;        // truncation searched over the first half
+  std::size_t mser_batch = 5;            // MSER batch size (5 gives MSER-5)
+  double max_fraction = 0.5;             // truncation searched over the first half
   std::size_t chodera_candidates = 100;  // number of evenly spaced t0 tried
-  AutocorrOptions autocorr{};       // g(t0) estimator used by Chodera's rule
+  AutocorrOptions autocorr{};            // g(t0) estimator used by Chodera's rule
 };
 
 struct Truncation {
-  std::size_t start = 0;   // first sample of the production part
+  std::size_t start = 0;  // first sample of the production part
   TruncationMethod method = TruncationMethod::MSER5;
   double criterion = 0.0;  // MSER statistic at the optimum, or max N_eff
 };
@@ -121,12 +121,12 @@ enum class StopVerdict { Continue, Converged, Stuck };
 const char* to_string(StopVerdict verdict);
 
 struct StopOptions {
-  double target_relative_error = 0.02;  // on V
-  double stuck_window = 500.0;          // [time] look-back window for Stuck
-  double stuck_displacement = 1.0;      // [length]
+  double target_relative_error = 0.02;       // on V
+  double stuck_window = 500.0;               // [time] look-back window for Stuck
+  double stuck_displacement = 1.0;           // [length]
   std::size_t min_production_samples = 200;  // velocity samples after truncation
-  bool require_stationary = true;       // Converged also needs Geweke to pass
-  SteadyOptions steady{};               // applied to the velocity series
+  bool require_stationary = true;            // Converged also needs Geweke to pass
+  SteadyOptions steady{};                    // applied to the velocity series
 };
 
 struct StopDecision {

@@ -157,7 +157,8 @@ TEST(Stability, LongDragAcrossThePeriodicBoundary) {
   // The intruder travelled many box widths; its unwrapped coordinate wraps
   // to its stored one to rounding of the unwrapped value.
   const double travelled = sim.intruder_x(0) - s0.x[n_mobile + n_wall];
-  EXPECT_GT(travelled, 20.0 * scene.lx * static_cast<double>(steps) / 1e6) << "the intruder did not cross the boundary often";
+  EXPECT_GT(travelled, 20.0 * scene.lx * static_cast<double>(steps) / 1e6)
+      << "the intruder did not cross the boundary often";
   const double xu = sim.intruder_x(0);
   double wrapped = xu - scene.lx * std::floor((xu + 0.5 * scene.lx) / scene.lx);
   double stored = s1.x[n_mobile + n_wall];
