@@ -1170,6 +1170,22 @@ void study_airy(const Options& o, const CacheReader& cache) {
 
 // ----------------------------------------------------------- 5. yield search
 
+// The steady keys of a yield search's probes, in probe order (the artifact's
+// comma-separated `probe_keys` attribute).
+std::vector<std::string> probe_keys(const io::ArtifactData& yield) {
+  std::vector<std::string> keys;
+  std::string cur;
+  for (char c : yield.attribute("probe_keys") + ",") {
+    if (c == ',') {
+      if (!cur.empty()) keys.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  return keys;
+}
+
 void study_yield(const Options& o, const CacheReader& cache) {
   std::printf("== 5 yield search\n");
   CsvTable t({"search", "mu_b", "probe", "force", "moved", "F_lo", "F_hi", "relative_width",
@@ -1186,18 +1202,7 @@ void study_yield(const Options& o, const CacheReader& cache) {
     const double target = params.value("yield.relative_width", std::nan(""));
     const double max_time = params.value("drag.max_time", std::nan(""));
     const std::string label = "\\mu_b = " + fmt(mu_b, 2) + ", max\\_time " + fmt(max_time, 5);
-    std::vector<std::string> keys;
-    {
-      std::string s = y->attribute("probe_keys"), cur;
-      for (char c : s + ",") {
-        if (c == ',') {
-          if (!cur.empty()) keys.push_back(cur);
-          cur.clear();
-        } else {
-          cur += c;
-        }
-      }
-    }
+    const std::vector<std::string> keys = probe_keys(*y);
     const auto& force = y->f64("probe_force");
     const auto& moves = y->i64("probe_moves");
     if (keys.size() != force.size()) continue;
@@ -1276,8 +1281,9 @@ void study_yield_timestep(const Options& o) {
     if (!y || !y->has_attribute("probe_keys")) continue;
     const auto m = CacheReader::json_attribute(path, "granudrag_manifest");
     if (m["params"].value("yield.relative_width", 0.0) != 0.02) continue;
-    const std::string keys = y->attribute("probe_keys");
-    const std::string first = keys.substr(0, keys.find(','));
+    const std::vector<std::string> keys = probe_keys(*y);
+    if (keys.empty()) continue;
+    const std::string& first = keys.front();
     // steady -> drag: the drag run of the first probe holds dt.
     const auto sm =
         CacheReader::json_attribute(cache.artifact("steady", first), "granudrag_manifest");
@@ -1287,17 +1293,7 @@ void study_yield_timestep(const Options& o) {
     if (!drag) continue;
     std::set<std::string> seen;
     double wall = cache.chain_wall_seconds("yield", path.stem().string(), seen);
-    {
-      std::string cur;
-      for (char c : keys + ",") {
-        if (c == ',') {
-          if (!cur.empty()) wall += cache.chain_wall_seconds("steady", cur, seen);
-          cur.clear();
-        } else {
-          cur += c;
-        }
-      }
-    }
+    for (const std::string& k : keys) wall += cache.chain_wall_seconds("steady", k, seen);
     rows.push_back(
         {drag->scalar("dt"), y->scalar("F_lo"), y->scalar("F_hi"), y->scalar("F_Y"), wall});
   }
