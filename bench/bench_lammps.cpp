@@ -29,6 +29,9 @@
 //
 //   bench_lammps [steps] [pairs] [workdir]
 //     defaults 5000 steps, 3 interleaved pairs per setting, /tmp/granudrag-lammps
+//   bench_lammps --ours-only [steps] [repeats]
+//     granudrag alone on the same start state (1 thread, bottom friction off
+//     and on), for profiling: no LAMMPS needed
 #include <sys/stat.h>
 #include <sys/wait.h>
 
@@ -191,9 +194,46 @@ Timing run_granudrag(const Scene& scene, const DynamicsParams& p, const State& s
   return t;
 }
 
+int ours_only(const Scene& scene, const DynamicsParams& p, const State& start, long steps,
+              int repeats) {
+  for (bool friction : {false, true}) {
+    DynamicsParams q = p;
+    q.bottom_friction = friction ? BottomFriction::NaiveSign : BottomFriction::Off;
+    q.threads = 1;
+    double best = 0.0;
+    Timing t;
+    for (int k = 0; k < repeats; ++k) {
+      t = run_granudrag(scene, q, start, steps);
+      best = std::max(best, double(start.size()) * double(steps) / t.seconds);
+    }
+    std::printf("%-18s best of %d: %.4g particle-steps/s, dx %.4f d\n",
+                friction ? "on (sign law)" : "off", repeats, best, t.displacement);
+  }
+  return 0;
+}
+
+State warmed_start(const Scene& scene, const DynamicsParams& p) {
+  PackParams pp;
+  pp.target_phi = 0.80;
+  const PackResult packed = pack(scene, pp, 2024);
+  Simulation warm(scene, p, packed.state);
+  warm.run(20000);
+  return warm.state();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "--ours-only") {
+    const Scene scene = paper_scene();
+    DynamicsParams p;
+    p.drag_force = 2.5e-2;
+    p.rotation = true;
+    p.intruder_motion = IntruderMotion::Independent;
+    const State start = warmed_start(scene, p);
+    return ours_only(scene, p, start, argc > 2 ? std::atol(argv[2]) : 5000,
+                     argc > 3 ? std::atoi(argv[3]) : 3);
+  }
   const long steps = argc > 1 ? std::atol(argv[1]) : 5000;
   const int pairs = argc > 2 ? std::atoi(argv[2]) : 3;
   const std::string dir = argc > 3 ? argv[3] : "/tmp/granudrag-lammps";
@@ -204,19 +244,11 @@ int main(int argc, char** argv) {
   }
 
   const Scene scene = paper_scene();
-  PackParams pp;
-  pp.target_phi = 0.80;
-  const PackResult packed = pack(scene, pp, 2024);
   DynamicsParams p;
   p.drag_force = 2.5e-2;
   p.rotation = true;
   p.intruder_motion = IntruderMotion::Independent;
-  State start;
-  {
-    Simulation warm(scene, p, packed.state);
-    warm.run(20000);
-    start = warm.state();
-  }
+  const State start = warmed_start(scene, p);
   const double dt = default_time_step(scene, p.contact);
   const std::size_t n = start.size();
   std::printf("paper scene: %zu particles, dt = %.6f t0, %ld steps per run, %d interleaved pairs\n",

@@ -25,23 +25,31 @@
 
 #include <cmath>
 
+#include "dem/lanes.h"
 #include "dem/params.h"
 #include "dem/select.h"
 
 namespace granudrag::dem {
 
-struct ContactKinematics {
-  double overlap;  // delta = r_i + r_j - |r_i - r_j| > 0, d
-  double vn;       // normal relative velocity at the force-evaluation time, d/t0
-  double vt;       // tangential relative velocity at the force-evaluation time, d/t0
-  double dxi;      // tangential relative displacement of the contact points over the last step, d
+// V is double, or Lane2 for two contacts at once (dem/lanes.h); the
+// arithmetic of each lane is that of the double form.
+template <class V>
+struct BasicContactKinematics {
+  V overlap;  // delta = r_i + r_j - |r_i - r_j| > 0, d
+  V vn;       // normal relative velocity at the force-evaluation time, d/t0
+  V vt;       // tangential relative velocity at the force-evaluation time, d/t0
+  V dxi;      // tangential relative displacement of the contact points over the last step, d
 };
 
-struct ContactForce {
-  double fn;     // normal force on i along n, k_n d
-  double ft;     // tangential force on i along t, k_n d
-  bool sliding;  // the Coulomb cap was met this step
+template <class V>
+struct BasicContactForce {
+  V fn;                             // normal force on i along n, k_n d
+  V ft;                             // tangential force on i along t, k_n d
+  decltype(V{} > V{}) sliding;  // the Coulomb cap was met this step
 };
+
+using ContactKinematics = BasicContactKinematics<double>;
+using ContactForce = BasicContactForce<double>;
 
 struct LinearSpringDashpot {
   double kn = 1.0;      // k_n
@@ -57,18 +65,19 @@ struct LinearSpringDashpot {
 
   // xi: the tangential spring of this contact (d), advanced by k.dxi and, on
   // sliding, reset to the Coulomb cap.
-  [[gnu::always_inline]] inline ContactForce evaluate(const ContactKinematics& k,
-                                                      double& xi) const {
-    ContactForce f;
+  template <class V>
+  [[gnu::always_inline]] inline BasicContactForce<V> evaluate(const BasicContactKinematics<V>& k,
+                                                              V& xi) const {
+    BasicContactForce<V> f;
     f.fn = kn * k.overlap - eta_n * k.vn;
-    const double xi_trial = xi + k.dxi;
-    const double ft_trial = -kt * xi_trial - eta_t * k.vt;
-    const double cap = mu * select(f.fn > 0.0, f.fn, 0.0);
+    const V xi_trial = xi + k.dxi;
+    const V ft_trial = -kt * xi_trial - eta_t * k.vt;
+    const V cap = mu * select(f.fn > 0.0, f.fn, V{});
     // Both outcomes are computed and one is selected by mask arithmetic, so
     // the sliding test is not a branch the predictor cannot learn.
-    const double ft_cap = std::copysign(cap, ft_trial);
-    const double xi_cap = -(ft_cap + eta_t * k.vt) * inv_kt;
-    f.sliding = std::fabs(ft_trial) > cap;
+    const V ft_cap = lane_copysign(cap, ft_trial);
+    const V xi_cap = -(ft_cap + eta_t * k.vt) * inv_kt;
+    f.sliding = lane_fabs(ft_trial) > cap;
     f.ft = select(f.sliding, ft_cap, ft_trial);
     xi = select(f.sliding, xi_cap, xi_trial);
     return f;

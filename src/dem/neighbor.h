@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "dem/lanes.h"
 #include "dem/select.h"
 
 namespace granudrag::dem {
@@ -93,7 +94,9 @@ void collect_candidates(const CellGrid& grid, const DiskArrays& d, double cx, do
 // Periodic minimum image of a separation in x: dx - lx, dx + lx or dx
 // exactly. Both shifts are computed and one is chosen by a mask select, so
 // the pair loop stays free of branches (and vectorisable).
-inline double minimum_image(double dx, double lx, double half_lx) {
+// V is double or Lane2 (dem/lanes.h).
+template <class V>
+[[gnu::always_inline]] inline V minimum_image(V dx, double lx, double half_lx) {
   return select(dx > half_lx, dx - lx, select(dx < -half_lx, dx + lx, dx));
 }
 

@@ -607,12 +607,15 @@ void Simulation::Impl::intruder_kick_drift(double& idisp) {
 // minimum-image separation (dx, dy) from j to i, the full-step velocity
 // difference (dvx, dvy), the half-step one (dhx, dhy) and, with rotation,
 // the spin terms r_i w_i + r_j w_j at the full and half step.
+// V is double, or Lane2 for two pairs at once (dem/lanes.h).
+template <class V = double>
 struct PairInput {
-  double dx, dy, rc, dvx, dvy, dhx, dhy, spin_full, spin_half;
+  V dx, dy, rc, dvx, dvy, dhx, dhy, spin_full, spin_half;
 };
 
+template <class V = double>
 struct PairOutput {
-  double fx, fy, ft, overlap;
+  V fx, fy, ft, overlap;
 };
 
 // Evaluates one pair whether or not it touches: everything is computed and
@@ -623,27 +626,27 @@ struct PairOutput {
 // costs less. The distance of an open pair is positive, so its square root
 // and division are finite and the discarded values are harmless. For a
 // touching pair the arithmetic is the same as a branching evaluation.
-template <class Law>
-[[gnu::always_inline]] inline bool evaluate_pair(const Law& law, const PairInput& in, double dt,
-                                                 double& xi, PairOutput& out) {
-  const double r2 = in.dx * in.dx + in.dy * in.dy;
-  const bool touching = r2 < in.rc * in.rc;
-  const double r = std::sqrt(r2);
-  const double inv_r = 1.0 / r;
-  const double nx = in.dx * inv_r, ny = in.dy * inv_r;
-  const double tx = -ny, ty = nx;
-  ContactKinematics k;
+template <class Law, class V>
+[[gnu::always_inline]] inline auto evaluate_pair(const Law& law, const PairInput<V>& in,
+                                                 double dt, V& xi, PairOutput<V>& out) {
+  const V r2 = in.dx * in.dx + in.dy * in.dy;
+  const auto touching = r2 < in.rc * in.rc;
+  const V r = lane_sqrt(r2);
+  const V inv_r = 1.0 / r;
+  const V nx = in.dx * inv_r, ny = in.dy * inv_r;
+  const V tx = -ny, ty = nx;
+  BasicContactKinematics<V> k;
   k.overlap = in.rc - r;
   k.vn = in.dvx * nx + in.dvy * ny;
   k.vt = in.dvx * tx + in.dvy * ty - in.spin_full;
   k.dxi = dt * (in.dhx * tx + in.dhy * ty - in.spin_half);
-  double spring = xi;
-  const ContactForce f = law.evaluate(k, spring);
-  xi = select(touching, spring, 0.0);
-  out.fx = select(touching, f.fn * nx + f.ft * tx, 0.0);
-  out.fy = select(touching, f.fn * ny + f.ft * ty, 0.0);
-  out.ft = select(touching, f.ft, 0.0);
-  out.overlap = select(touching, k.overlap, 0.0);
+  V spring = xi;
+  const BasicContactForce<V> f = law.evaluate(k, spring);
+  xi = select(touching, spring, V{});
+  out.fx = select(touching, f.fn * nx + f.ft * tx, V{});
+  out.fy = select(touching, f.fn * ny + f.ft * ty, V{});
+  out.ft = select(touching, f.ft, V{});
+  out.overlap = select(touching, k.overlap, V{});
   return touching;
 }
 
@@ -664,7 +667,47 @@ int disk_pair_loop(std::int32_t q0, std::int32_t q1, const std::int32_t* __restr
                    double* __restrict oft, const LinearSpringDashpot lw, const double box,
                    const double half_box, const double h, const double limit) {
   int flag = 0;
-  for (std::int32_t q = q0; q < q1; ++q) {
+  std::int32_t q = q0;
+  if constexpr (!kVectorisedLoops) {
+    // Portable build: two pairs per iteration on Lane2, operands loaded lane
+    // by lane; the last odd pair falls to the one-pair loop below.
+    for (; q + 1 < q1; q += 2) {
+      const std::int32_t i0 = own[q], i1 = own[q + 1], j0 = nb[q], j1 = nb[q + 1];
+      auto at_i = [&](const double* a) { return Lane2{a[i0], a[i1]}; };
+      auto at_j = [&](const double* a) { return Lane2{a[j0], a[j1]}; };
+      const Lane2 ri = at_i(R), rj = at_j(R);
+      PairInput<Lane2> in;
+      in.dx = minimum_image(at_i(X) - at_j(X), box, half_box);
+      in.dy = at_i(Y) - at_j(Y);
+      in.rc = ri + rj;
+      in.dvx = at_i(VPX) - at_j(VPX);
+      in.dvy = at_i(VPY) - at_j(VPY);
+      in.dhx = at_i(VHX) - at_j(VHX);
+      in.dhy = at_i(VHY) - at_j(VHY);
+      if constexpr (kRot) {
+        in.spin_full = ri * at_i(OMP) + rj * at_j(OMP);
+        in.spin_half = ri * at_i(OMH) + rj * at_j(OMH);
+      } else {
+        in.spin_full = Lane2{};
+        in.spin_half = Lane2{};
+      }
+      Lane2 xi = {pxi[q], pxi[q + 1]};
+      PairOutput<Lane2> o;
+      evaluate_pair(lw, in, h, xi, o);
+      pxi[q] = xi[0];
+      pxi[q + 1] = xi[1];
+      ofx[q] = o.fx[0];
+      ofx[q + 1] = o.fx[1];
+      ofy[q] = o.fy[0];
+      ofy[q + 1] = o.fy[1];
+      if constexpr (kRot) {
+        oft[q] = o.ft[0];
+        oft[q + 1] = o.ft[1];
+      }
+      flag |= any_lane(o.overlap > limit * select(ri < rj, ri, rj));
+    }
+  }
+  for (; q < q1; ++q) {
     const std::int32_t i = own[q], j = nb[q];
     const double ri = R[i], rj = R[j];
     if constexpr (!kVectorisedLoops) {
