@@ -43,8 +43,8 @@ struct BasicContactKinematics {
 
 template <class V>
 struct BasicContactForce {
-  V fn;                             // normal force on i along n, k_n d
-  V ft;                             // tangential force on i along t, k_n d
+  V fn;                         // normal force on i along n, k_n d
+  V ft;                         // tangential force on i along t, k_n d
   decltype(V{} > V{}) sliding;  // the Coulomb cap was met this step
 };
 

@@ -30,7 +30,9 @@ using Mask2 = std::int64_t __attribute__((vector_size(16)));  // lanes all ones 
                                  (reinterpret_cast<Mask2>(b) & ~c));
 }
 
-[[gnu::always_inline]] inline double lane_sqrt(double v) { return std::sqrt(v); }
+[[gnu::always_inline]] inline double lane_sqrt(double v) {
+  return std::sqrt(v);
+}
 [[gnu::always_inline]] inline Lane2 lane_sqrt(Lane2 v) {
 #if defined(__SSE2__)
   return reinterpret_cast<Lane2>(_mm_sqrt_pd(reinterpret_cast<__m128d>(v)));
@@ -39,7 +41,9 @@ using Mask2 = std::int64_t __attribute__((vector_size(16)));  // lanes all ones 
 #endif
 }
 
-[[gnu::always_inline]] inline double lane_fabs(double v) { return std::fabs(v); }
+[[gnu::always_inline]] inline double lane_fabs(double v) {
+  return std::fabs(v);
+}
 [[gnu::always_inline]] inline Lane2 lane_fabs(Lane2 v) {
   const Mask2 magnitude = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
   return reinterpret_cast<Lane2>(reinterpret_cast<Mask2>(v) & magnitude);
@@ -57,7 +61,11 @@ using Mask2 = std::int64_t __attribute__((vector_size(16)));  // lanes all ones 
 }
 
 // True when any lane of the mask is set.
-[[gnu::always_inline]] inline bool any_lane(bool c) { return c; }
-[[gnu::always_inline]] inline bool any_lane(Mask2 c) { return (c[0] | c[1]) != 0; }
+[[gnu::always_inline]] inline bool any_lane(bool c) {
+  return c;
+}
+[[gnu::always_inline]] inline bool any_lane(Mask2 c) {
+  return (c[0] | c[1]) != 0;
+}
 
 }  // namespace granudrag::dem

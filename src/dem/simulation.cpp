@@ -55,7 +55,10 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <sstream>
+#include <type_traits>
+#include <utility>
 
 #include "dem/contact_law.h"
 #include "dem/neighbor.h"
@@ -88,34 +91,34 @@ constexpr bool kVectorisedLoops = false;
 // disk stops exactly when |v| <= budget, else |v| loses budget. Both
 // outcomes are computed and selected (a resting disk's discarded scale may
 // be NaN, 0/0 at v = 0 and mu_b = 0), so the kick loops have no branch.
-[[gnu::always_inline]] inline void bottom_friction_stick(double& vx, double& vy, double budget) {
-  const double s2 = vx * vx + vy * vy;
-  const bool stuck = s2 <= budget * budget;
-  if constexpr (!kVectorisedLoops) {
+template <class V>
+[[gnu::always_inline]] inline void bottom_friction_stick(V& vx, V& vy, double budget) {
+  const V s2 = vx * vx + vy * vy;
+  const auto stuck = s2 <= budget * budget;
+  if constexpr (!kVectorisedLoops && std::is_same_v<V, double>) {
     if (stuck) {  // scalar code: skip the square root and division
       vx = 0.0;
       vy = 0.0;
       return;
     }
   }
-  const double scale = 1.0 - budget / std::sqrt(s2);
-  vx = select(stuck, 0.0, vx * scale);
-  vy = select(stuck, 0.0, vy * scale);
+  const V scale = 1.0 - budget / lane_sqrt(s2);
+  vx = select(stuck, V{}, vx * scale);
+  vy = select(stuck, V{}, vy * scale);
 }
 
 // One half kick of length h with acceleration (ax, ay) from every force but
 // the bottom friction, then the bottom friction. The law is a template
 // argument so each kick loop is compiled once per law, without a switch.
-template <BottomFriction kLaw>
-[[gnu::always_inline]] inline void half_kick(double& vx, double& vy, double ax, double ay, double h,
-                                             double mu_g) {
+template <BottomFriction kLaw, class V>
+[[gnu::always_inline]] inline void half_kick(V& vx, V& vy, V ax, V ay, double h, double mu_g) {
   if constexpr (kLaw == BottomFriction::Implicit) {
     vx += h * ax;
     vy += h * ay;
     bottom_friction_stick(vx, vy, mu_g * h);
   } else if constexpr (kLaw == BottomFriction::NaiveSign) {
-    const double s = std::sqrt(vx * vx + vy * vy);
-    const bool moving = s > 0.0;
+    const V s = lane_sqrt(vx * vx + vy * vy);
+    const auto moving = s > 0.0;
     ax = select(moving, ax - mu_g * vx / s, ax);
     ay = select(moving, ay - mu_g * vy / s, ay);
     vx += h * ax;
@@ -163,30 +166,58 @@ void dispatch_kick(BottomFriction law, bool external, F&& f) {
   return (std::bit_cast<std::uint64_t>(v) & kExp) != kExp;
 }
 
-// Acceleration of disk i from its gathered contact force and, where set,
-// its external force (every force but the bottom friction).
-template <bool kExternal>
+// V-wide load and store at p (one double, or two adjacent ones for Lane2).
+template <class V>
+[[gnu::always_inline]] inline V load(const double* p) {
+  if constexpr (std::is_same_v<V, double>) {
+    return *p;
+  } else {
+    V v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  }
+}
+template <class V>
+[[gnu::always_inline]] inline void store(double* p, V v) {
+  if constexpr (std::is_same_v<V, double>)
+    *p = v;
+  else
+    std::memcpy(p, &v, sizeof v);
+}
+
+// Lanes in V.
+template <class V>
+constexpr std::int32_t kLanes = sizeof(V) / sizeof(double);
+
+// Acceleration of disks i.. (one per lane) from the gathered contact force
+// and, where set, the external force (every force but the bottom friction).
+template <bool kExternal, class V>
 [[gnu::always_inline]] inline void disk_acceleration(std::int32_t i, const double* __restrict fx,
                                                      const double* __restrict fy,
                                                      const double* __restrict ext_fx,
                                                      const double* __restrict ext_fy,
-                                                     const double* __restrict inv_mass, double& ax,
-                                                     double& ay) {
-  ax = fx[i];
-  ay = fy[i];
+                                                     const double* __restrict inv_mass, V& ax,
+                                                     V& ay) {
+  ax = load<V>(fx + i);
+  ay = load<V>(fy + i);
   if constexpr (kExternal) {
-    ax += ext_fx[i];
-    ay += ext_fy[i];
+    ax += load<V>(ext_fx + i);
+    ay += load<V>(ext_fy + i);
   }
-  ax *= inv_mass[i];
-  ay *= inv_mass[i];
+  const V im = load<V>(inv_mass + i);
+  ax *= im;
+  ay *= im;
 }
 
 // Phase A for mobile disks [i0, i1): the first half kick to v(t+dt/2), the
 // full-step prediction v~ (a second half kick with the same acceleration),
 // the drift, and the largest squared displacement since the last list
 // build. Returns the bits of that maximum (nonnegative_order_bits).
-template <BottomFriction kLaw, bool kExternal>
+//
+// V is double, or Lane2 in the portable build (two disks per iteration; the
+// x86-64-v3 build vectorises the double form itself). i1 - i0 must be a
+// multiple of the lanes.
+template <BottomFriction kLaw, bool kExternal, class V>
 std::int64_t kick_drift_loop(std::int32_t i0, std::int32_t i1, const double* __restrict fx,
                              const double* __restrict fy, const double* __restrict ext_fx,
                              const double* __restrict ext_fy, const double* __restrict inv_mass,
@@ -197,25 +228,37 @@ std::int64_t kick_drift_loop(std::int32_t i0, std::int32_t i1, const double* __r
                              const double h, const double step_dt, const double friction,
                              const double box, const double half_box) {
   std::int64_t maxbits = 0;
-  for (std::int32_t i = i0; i < i1; ++i) {
-    double ax, ay;
+  // Each iteration touches only element i of each array: no dependence
+  // between iterations (the restrict qualifiers do not survive inlining, and
+  // without this the compiler gives up at its limit of run-time alias checks).
+#pragma GCC ivdep
+  for (std::int32_t i = i0; i < i1; i += kLanes<V>) {
+    V ax, ay;
     disk_acceleration<kExternal>(i, fx, fy, ext_fx, ext_fy, inv_mass, ax, ay);
-    double hx = vx[i], hy = vy[i];
+    V hx = load<V>(vx + i), hy = load<V>(vy + i);
     half_kick<kLaw>(hx, hy, ax, ay, h, friction);
-    double px = hx, py = hy;
+    V px = hx, py = hy;
     half_kick<kLaw>(px, py, ax, ay, h, friction);
-    vhx[i] = hx;
-    vhy[i] = hy;
-    vpx[i] = px;
-    vpy[i] = py;
-    const double xs = x[i] + step_dt * hx;
-    const double xn = select(xs >= half_box, xs - box, select(xs < -half_box, xs + box, xs));
-    x[i] = xn;
-    const double yn = y[i] + step_dt * hy;
-    y[i] = yn;
-    const double ddx = minimum_image(xn - xref[i], box, half_box), ddy = yn - yref[i];
-    const std::int64_t b = nonnegative_order_bits(ddx * ddx + ddy * ddy);
-    maxbits = b > maxbits ? b : maxbits;
+    store(vhx + i, hx);
+    store(vhy + i, hy);
+    store(vpx + i, px);
+    store(vpy + i, py);
+    const V xs = load<V>(x + i) + step_dt * hx;
+    const V xn = select(xs >= half_box, xs - box, select(xs < -half_box, xs + box, xs));
+    store(x + i, xn);
+    const V yn = load<V>(y + i) + step_dt * hy;
+    store(y + i, yn);
+    const V ddx = minimum_image(xn - load<V>(xref + i), box, half_box),
+            ddy = yn - load<V>(yref + i);
+    const V d2 = ddx * ddx + ddy * ddy;
+    if constexpr (std::is_same_v<V, double>) {
+      const std::int64_t b = nonnegative_order_bits(d2);
+      maxbits = b > maxbits ? b : maxbits;
+    } else {
+      const std::int64_t b0 = nonnegative_order_bits(d2[0]), b1 = nonnegative_order_bits(d2[1]);
+      maxbits = b0 > maxbits ? b0 : maxbits;
+      maxbits = b1 > maxbits ? b1 : maxbits;
+    }
   }
   return maxbits;
 }
@@ -224,7 +267,7 @@ std::int64_t kick_drift_loop(std::int32_t i0, std::int32_t i1, const double* __r
 // from v(t+dt/2) with the gathered forces, the spin update, and the
 // watchdog (NaN anywhere in the disk, or a centre beyond a wall line).
 // Returns 1 when the watchdog trips.
-template <BottomFriction kLaw, bool kExternal, bool kRot>
+template <BottomFriction kLaw, bool kExternal, bool kRot, class V>
 int kick_loop(std::int32_t i0, std::int32_t i1, const double* __restrict fx,
               const double* __restrict fy, const double* __restrict spin_sum,
               const double* __restrict ext_fx, const double* __restrict ext_fy,
@@ -236,24 +279,45 @@ int kick_loop(std::int32_t i0, std::int32_t i1, const double* __restrict fx,
               double* __restrict omega, const double h, const double friction, const bool walls,
               const double wall_y) {
   int bad = 0;
-  for (std::int32_t i = i0; i < i1; ++i) {
-    const double sx = fx[i], sy = fy[i];
-    double ax, ay;
+  for (std::int32_t i = i0; i < i1; i += kLanes<V>) {
+    const V sx = load<V>(fx + i), sy = load<V>(fy + i);
+    V ax, ay;
     disk_acceleration<kExternal>(i, fx, fy, ext_fx, ext_fy, inv_mass, ax, ay);
-    double nvx = vhx[i], nvy = vhy[i];
+    V nvx = load<V>(vhx + i), nvy = load<V>(vhy + i);
     half_kick<kLaw>(nvx, nvy, ax, ay, h, friction);
-    vx[i] = nvx;
-    vy[i] = nvy;
+    store(vx + i, nvx);
+    store(vy + i, nvy);
     if constexpr (kRot) {
-      const double tq = -radius[i] * spin_sum[i];
-      torque[i] = tq;
-      omega[i] = omh[i] + h * tq * inv_inertia[i];
+      const V tq = -load<V>(radius + i) * load<V>(spin_sum + i);
+      store(torque + i, tq);
+      store(omega + i, load<V>(omh + i) + h * tq * load<V>(inv_inertia + i));
     }
-    const double check = x[i] + y[i] + nvx + nvy + sx + sy;
-    bad |= !finite_bits(check);
-    bad |= walls & (std::fabs(y[i]) > wall_y);
+    const V check = load<V>(x + i) + load<V>(y + i) + nvx + nvy + sx + sy;
+    const V yi = load<V>(y + i);
+    if constexpr (std::is_same_v<V, double>) {
+      bad |= !finite_bits(check);
+      bad |= walls & (std::fabs(yi) > wall_y);
+    } else {
+      bad |= !finite_bits(check[0]) | !finite_bits(check[1]);
+      bad |= walls & ((std::fabs(yi[0]) > wall_y) | (std::fabs(yi[1]) > wall_y));
+    }
   }
   return bad;
+}
+
+// Runs loop(V, i0, i1) over [i0, i1): on Lane2 for the even part in the
+// portable build, on double for the rest (and everywhere in the x86-64-v3
+// build, which vectorises the double form).
+template <class F>
+[[gnu::always_inline]] inline auto split_lanes(std::int32_t i0, std::int32_t i1, F&& loop) {
+  if constexpr (!kVectorisedLoops) {
+    const std::int32_t mid = i0 + ((i1 - i0) & ~1);
+    const auto a = loop(Lane2{}, i0, mid);
+    const auto b = loop(0.0, mid, i1);
+    return std::make_pair(a, b);
+  } else {
+    return std::make_pair(loop(0.0, i0, i1), decltype(loop(0.0, i0, i1)){});
+  }
 }
 
 std::string num(double v) {
@@ -568,10 +632,13 @@ void Simulation::Impl::kick_drift(std::int32_t i0, std::int32_t i1, ThreadSlot& 
   const std::int32_t i_end = std::min<std::int32_t>(i1, static_cast<std::int32_t>(n_mobile));
   std::int64_t maxbits = 0;
   dispatch_kick(p.bottom_friction, has_external, [&](auto law, auto ext) {
-    maxbits = kick_drift_loop<decltype(law)::value, decltype(ext)::value>(
-        i0, i_end, fx.data(), fy.data(), ext_fx.data(), ext_fy.data(), inv_mass.data(), vx.data(),
-        vy.data(), vhx.data(), vhy.data(), vpx.data(), vpy.data(), x.data(), y.data(), xref.data(),
-        yref.data(), hdt, dt, mu_g, lx, half_lx);
+    const auto [a, b] = split_lanes(i0, i_end, [&](auto v, std::int32_t j0, std::int32_t j1) {
+      return kick_drift_loop<decltype(law)::value, decltype(ext)::value, decltype(v)>(
+          j0, j1, fx.data(), fy.data(), ext_fx.data(), ext_fy.data(), inv_mass.data(), vx.data(),
+          vy.data(), vhx.data(), vhy.data(), vpx.data(), vpy.data(), x.data(), y.data(),
+          xref.data(), yref.data(), hdt, dt, mu_g, lx, half_lx);
+    });
+    maxbits = std::max(a, b);
   });
   if (p.rotation) {
     for (std::int32_t i = i0; i < i_end; ++i) {
@@ -627,8 +694,8 @@ struct PairOutput {
 // and division are finite and the discarded values are harmless. For a
 // touching pair the arithmetic is the same as a branching evaluation.
 template <class Law, class V>
-[[gnu::always_inline]] inline auto evaluate_pair(const Law& law, const PairInput<V>& in,
-                                                 double dt, V& xi, PairOutput<V>& out) {
+[[gnu::always_inline]] inline auto evaluate_pair(const Law& law, const PairInput<V>& in, double dt,
+                                                 V& xi, PairOutput<V>& out) {
   const V r2 = in.dx * in.dx + in.dy * in.dy;
   const auto touching = r2 < in.rc * in.rc;
   const V r = lane_sqrt(r2);
@@ -853,12 +920,15 @@ void Simulation::Impl::gather_kick(std::int32_t i0, std::int32_t i1, ThreadSlot&
   const std::int32_t i_end = std::min<std::int32_t>(i1, static_cast<std::int32_t>(n_mobile));
   int bad = 0;
   dispatch_kick(p.bottom_friction, has_external, [&](auto law, auto ext) {
-    bad = kick_loop<decltype(law)::value, decltype(ext)::value, kRot>(
-        i0, i_end, fx.data(), fy.data(), spin_sum, ext_fx.data(), ext_fy.data(), inv_mass.data(),
-        vhx.data(), vhy.data(), vx.data(), vy.data(), x.data(), y.data(), radius.data(),
-        kRot ? omh.data() : nullptr, kRot ? inv_inertia.data() : nullptr,
-        kRot ? torque.data() : nullptr, kRot ? omega.data() : nullptr, hdt, mu_g, scene.walls,
-        half_ly);
+    const auto [a, b] = split_lanes(i0, i_end, [&](auto v, std::int32_t j0, std::int32_t j1) {
+      return kick_loop<decltype(law)::value, decltype(ext)::value, kRot, decltype(v)>(
+          j0, j1, fx.data(), fy.data(), spin_sum, ext_fx.data(), ext_fy.data(), inv_mass.data(),
+          vhx.data(), vhy.data(), vx.data(), vy.data(), x.data(), y.data(), radius.data(),
+          kRot ? omh.data() : nullptr, kRot ? inv_inertia.data() : nullptr,
+          kRot ? torque.data() : nullptr, kRot ? omega.data() : nullptr, hdt, mu_g, scene.walls,
+          half_ly);
+    });
+    bad = a | b;
   });
   if constexpr (kRot)
     for (std::int32_t i = i0; i < i1; ++i) spin_sum[i] = 0.0;
