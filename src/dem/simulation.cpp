@@ -212,7 +212,8 @@ template <bool kExternal, class V>
 // Phase A for mobile disks [i0, i1): the first half kick to v(t+dt/2), the
 // full-step prediction v~ (a second half kick with the same acceleration),
 // the drift, and the largest squared displacement since the last list
-// build. Returns the bits of that maximum (nonnegative_order_bits).
+// build. Returns the bits of that maximum (nonnegative_order_bits); sets
+// bad_out when a new position is not finite or beyond a wall line.
 //
 // V is double, or Lane2 in the portable build (two disks per iteration; the
 // x86-64-v3 build vectorises the double form itself). i1 - i0 must be a
@@ -226,8 +227,10 @@ std::int64_t kick_drift_loop(std::int32_t i0, std::int32_t i1, const double* __r
                              double* __restrict vpy, double* __restrict x, double* __restrict y,
                              const double* __restrict xref, const double* __restrict yref,
                              const double h, const double step_dt, const double friction,
-                             const double box, const double half_box) {
+                             const double box, const double half_box, const bool walls,
+                             const double wall_y, int& bad_out) {
   std::int64_t maxbits = 0;
+  int bad = 0;
   // Each iteration touches only element i of each array: no dependence
   // between iterations (the restrict qualifiers do not survive inlining, and
   // without this the compiler gives up at its limit of run-time alias checks).
@@ -251,22 +254,28 @@ std::int64_t kick_drift_loop(std::int32_t i0, std::int32_t i1, const double* __r
     const V ddx = minimum_image(xn - load<V>(xref + i), box, half_box),
             ddy = yn - load<V>(yref + i);
     const V d2 = ddx * ddx + ddy * ddy;
+    const V check = xn + yn;
     if constexpr (std::is_same_v<V, double>) {
       const std::int64_t b = nonnegative_order_bits(d2);
       maxbits = b > maxbits ? b : maxbits;
+      bad |= !finite_bits(check);
+      bad |= walls & (std::fabs(yn) > wall_y);
     } else {
       const std::int64_t b0 = nonnegative_order_bits(d2[0]), b1 = nonnegative_order_bits(d2[1]);
       maxbits = b0 > maxbits ? b0 : maxbits;
       maxbits = b1 > maxbits ? b1 : maxbits;
+      bad |= !finite_bits(check[0]) | !finite_bits(check[1]);
+      bad |= walls & ((std::fabs(yn[0]) > wall_y) | (std::fabs(yn[1]) > wall_y));
     }
   }
+  bad_out |= bad;
   return maxbits;
 }
 
 // Phase E, second part, for mobile disks [i0, i1): the second half kick
 // from v(t+dt/2) with the gathered forces, the spin update, and the
-// watchdog (NaN anywhere in the disk, or a centre beyond a wall line).
-// Returns 1 when the watchdog trips.
+// watchdog (NaN anywhere in the disk; the wall lines are checked after the
+// drift). Returns 1 when the watchdog trips.
 template <BottomFriction kLaw, bool kExternal, bool kRot, class V>
 int kick_loop(std::int32_t i0, std::int32_t i1, const double* __restrict fx,
               const double* __restrict fy, const double* __restrict spin_sum,
@@ -276,8 +285,7 @@ int kick_loop(std::int32_t i0, std::int32_t i1, const double* __restrict fx,
               const double* __restrict x, const double* __restrict y,
               const double* __restrict radius, const double* __restrict omh,
               const double* __restrict inv_inertia, double* __restrict torque,
-              double* __restrict omega, const double h, const double friction, const bool walls,
-              const double wall_y) {
+              double* __restrict omega, const double h, const double friction) {
   int bad = 0;
   for (std::int32_t i = i0; i < i1; i += kLanes<V>) {
     const V sx = load<V>(fx + i), sy = load<V>(fy + i);
@@ -293,14 +301,10 @@ int kick_loop(std::int32_t i0, std::int32_t i1, const double* __restrict fx,
       store(omega + i, load<V>(omh + i) + h * tq * load<V>(inv_inertia + i));
     }
     const V check = load<V>(x + i) + load<V>(y + i) + nvx + nvy + sx + sy;
-    const V yi = load<V>(y + i);
-    if constexpr (std::is_same_v<V, double>) {
+    if constexpr (std::is_same_v<V, double>)
       bad |= !finite_bits(check);
-      bad |= walls & (std::fabs(yi) > wall_y);
-    } else {
+    else
       bad |= !finite_bits(check[0]) | !finite_bits(check[1]);
-      bad |= walls & ((std::fabs(yi[0]) > wall_y) | (std::fabs(yi[1]) > wall_y));
-    }
   }
   return bad;
 }
@@ -329,8 +333,9 @@ std::string num(double v) {
 
 struct alignas(64) ThreadSlot {
   double max_disp2 = 0.0;
-  int overlap_flag = 0;
-  int bad_flag = 0;
+  int overlap_flag = 0;  // pair forces: an overlap beyond its limit
+  int drift_flag = 0;    // kick + drift: a position not finite or beyond a wall line
+  int bad_flag = 0;      // second kick: a velocity or force not finite
 };
 
 constexpr int kErrNone = 0;
@@ -411,7 +416,7 @@ struct Simulation::Impl {
   template <bool kRot>
   void advance_impl(std::int64_t steps);
   void initial_forces();
-  [[noreturn]] void diagnose() const;
+  [[noreturn]] void diagnose(std::int64_t at_step) const;
   void restore_springs(const std::vector<TangentialSpring>& springs);
 };
 
@@ -631,15 +636,17 @@ double Simulation::Impl::intruder_acceleration(int k) const {
 void Simulation::Impl::kick_drift(std::int32_t i0, std::int32_t i1, ThreadSlot& slot) {
   const std::int32_t i_end = std::min<std::int32_t>(i1, static_cast<std::int32_t>(n_mobile));
   std::int64_t maxbits = 0;
+  int bad = 0;
   dispatch_kick(p.bottom_friction, has_external, [&](auto law, auto ext) {
     const auto [a, b] = split_lanes(i0, i_end, [&](auto v, std::int32_t j0, std::int32_t j1) {
       return kick_drift_loop<decltype(law)::value, decltype(ext)::value, decltype(v)>(
           j0, j1, fx.data(), fy.data(), ext_fx.data(), ext_fy.data(), inv_mass.data(), vx.data(),
           vy.data(), vhx.data(), vhy.data(), vpx.data(), vpy.data(), x.data(), y.data(),
-          xref.data(), yref.data(), hdt, dt, mu_g, lx, half_lx);
+          xref.data(), yref.data(), hdt, dt, mu_g, lx, half_lx, scene.walls, half_ly, bad);
     });
     maxbits = std::max(a, b);
   });
+  slot.drift_flag = bad;
   if (p.rotation) {
     for (std::int32_t i = i0; i < i_end; ++i) {
       const double a = torque[i] * inv_inertia[i];
@@ -925,8 +932,7 @@ void Simulation::Impl::gather_kick(std::int32_t i0, std::int32_t i1, ThreadSlot&
           j0, j1, fx.data(), fy.data(), spin_sum, ext_fx.data(), ext_fy.data(), inv_mass.data(),
           vhx.data(), vhy.data(), vx.data(), vy.data(), x.data(), y.data(), radius.data(),
           kRot ? omh.data() : nullptr, kRot ? inv_inertia.data() : nullptr,
-          kRot ? torque.data() : nullptr, kRot ? omega.data() : nullptr, hdt, mu_g, scene.walls,
-          half_ly);
+          kRot ? torque.data() : nullptr, kRot ? omega.data() : nullptr, hdt, mu_g);
     });
     bad = a | b;
   });
@@ -952,10 +958,18 @@ void Simulation::Impl::advance(std::int64_t steps) {
     advance_impl<false>(steps);
 }
 
+// Two barriers per step. The end of a step needs none: the next kick +
+// drift of a thread reads only its own disks, which its own gather and kick
+// just wrote (and thread 0 moves the intruders in both), and every read of
+// another thread's data comes after the next barrier. The watchdog flags
+// are read after the barrier that follows their writing: the drift's and
+// the previous step's kick's after the first, the pair forces' after the
+// second, the last step's kick's after the parallel region.
 template <bool kRot>
 void Simulation::Impl::advance_impl(std::int64_t steps) {
-  int error = kErrNone;
+  std::int64_t error_step = -1;  // the step to report, when the watchdog trips
   if (static_cast<int>(slots.size()) < threads) slots.assign(threads, ThreadSlot{});
+  for (ThreadSlot& sl : slots) sl.overlap_flag = sl.drift_flag = sl.bad_flag = 0;
   double idisp_shared = 0.0;
   int intruder_overlap = 0;
 #pragma omp parallel num_threads(threads)
@@ -971,6 +985,21 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
       kick_drift(i0, i1, slot);
       if (tid == 0) intruder_kick_drift(idisp_shared);
 #pragma omp barrier
+      // Watchdog: the previous step's second kick (`step` counts that step),
+      // then this step's drift (step + 1 is the step being taken).
+      int kick_flags = 0, drift_flags = 0;
+      for (int t = 0; t < nt; ++t) {
+        kick_flags |= slots[t].bad_flag;
+        drift_flags |= slots[t].drift_flag;
+      }
+      if (ni > 0) {
+        kick_flags |= !std::isfinite(ivx[0]);
+        drift_flags |= !std::isfinite(ix[0]);
+      }
+      if (kick_flags || drift_flags) {
+        if (tid == 0) error_step = kick_flags ? step : step + 1;
+        break;
+      }
       // B: rebuild decision (every thread computes the same one).
       double maxd2 = 0.0;
       for (int t = 0; t < nt; ++t) maxd2 = std::max(maxd2, slots[t].max_disp2);
@@ -987,12 +1016,18 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
           disp_at_intruder_build = keep;
         }
       }
-      // C + D: pair forces.
+      // C + D: pair forces (the single's implicit barrier ends the phase).
       pair_forces<kRot>(tid, nt, slot);
 #pragma omp single
       {
         intruder_overlap = 0;
         intruder_forces<kRot>(intruder_overlap);
+      }
+      int overlap_flags = intruder_overlap;
+      for (int t = 0; t < nt; ++t) overlap_flags |= slots[t].overlap_flag;
+      if (overlap_flags) {
+        if (tid == 0) error_step = step + 1;
+        break;
       }
       // E: gather + kick.
       gather_kick<kRot>(i0, i1, slot);
@@ -1001,38 +1036,33 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
         ++step;
         time += dt;
       }
-#pragma omp barrier
-      int flags = intruder_overlap;
-      for (int t = 0; t < nt; ++t) flags |= slots[t].overlap_flag | slots[t].bad_flag;
-      if (flags) {
-        if (tid == 0) error = 1;
-        break;
-      }
-      if (!std::isfinite(ivx.empty() ? 0.0 : ivx[0] + ix[0])) {
-        if (tid == 0) error = 1;
-        break;
-      }
     }
   }
-  if (error != kErrNone) diagnose();
+  if (error_step < 0) {
+    int kick_flags = 0;
+    for (const ThreadSlot& sl : slots) kick_flags |= sl.bad_flag;
+    if (ni > 0) kick_flags |= !std::isfinite(ivx[0]);
+    if (kick_flags) error_step = step;
+  }
+  if (error_step >= 0) diagnose(error_step);
 }
 
-void Simulation::Impl::diagnose() const {
+void Simulation::Impl::diagnose(std::int64_t at_step) const {
   // First particle (lowest id) with a problem, in a fixed order of causes.
   for (std::int32_t i = 0; i < n; ++i) {
     if (!std::isfinite(x[i]) || !std::isfinite(y[i]) || !std::isfinite(vx[i]) ||
         !std::isfinite(vy[i]) || !std::isfinite(fx[i]) || !std::isfinite(fy[i]))
-      throw InstabilityError(step, i, "non-finite position, velocity or force (NaN/inf)");
+      throw InstabilityError(at_step, i, "non-finite position, velocity or force (NaN/inf)");
   }
   for (int k = 0; k < ni; ++k)
     if (!std::isfinite(ix[k]) || !std::isfinite(ivx[k]) || !std::isfinite(ifx[k]))
-      throw InstabilityError(step, n + k,
+      throw InstabilityError(at_step, n + k,
                              "non-finite intruder position, velocity or force (NaN/inf)");
   if (scene.walls)
     for (std::int32_t i = 0; i < n_mobile; ++i)
       if (std::fabs(y[i]) > half_ly)
         throw InstabilityError(
-            step, i,
+            at_step, i,
             "mobile disk crossed the wall line y = " + num(y[i] > 0 ? half_ly : -half_ly) +
                 " (y = " + num(y[i]) + " d)");
   for (std::int32_t i = 0; i < n; ++i) {
@@ -1042,7 +1072,7 @@ void Simulation::Impl::diagnose() const {
       const double ov = radius[i] + radius[j] - std::sqrt(dx * dx + dy * dy);
       const double dmin = 2.0 * std::min(radius[i], radius[j]);
       if (ov > p.max_overlap_fraction * dmin)
-        throw InstabilityError(step, i,
+        throw InstabilityError(at_step, i,
                                "overlap " + num(ov) + " d with particle " + std::to_string(j) +
                                    " exceeds " + num(p.max_overlap_fraction) +
                                    " of the smaller diameter " + num(dmin) + " d");
@@ -1053,13 +1083,13 @@ void Simulation::Impl::diagnose() const {
       const double dx = minimum_image(ix[k] - x[j], lx, half_lx), dy = iy[k] - y[j];
       const double ov = iradius[k] + radius[j] - std::sqrt(dx * dx + dy * dy);
       if (ov > p.max_overlap_fraction * 2.0 * radius[j])
-        throw InstabilityError(step, j,
+        throw InstabilityError(at_step, j,
                                "overlap " + num(ov) + " d with intruder " + std::to_string(n + k) +
                                    " exceeds " + num(p.max_overlap_fraction) +
                                    " of the disk diameter " + num(2.0 * radius[j]) + " d");
     }
   }
-  throw InstabilityError(step, -1, "watchdog tripped without a located cause");
+  throw InstabilityError(at_step, -1, "watchdog tripped without a located cause");
 }
 
 void Simulation::Impl::initial_forces() {
