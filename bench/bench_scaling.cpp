@@ -9,10 +9,15 @@
 // set (getrusage) while the simulation of that N is built and run, divided
 // by N (sizes run in increasing order, so each one raises the peak).
 //
+// Each size is timed on at least 4e7 particle-steps (steps = max(steps,
+// 4e7 / N), so that the small systems do not run for a few hundredths of a
+// second), three times in a row, and the best of the three is reported.
+//
 //   bench_scaling [max_N] [steps] [threads]
-//     defaults 256000, 1000 timed steps (after 500 warm-up steps), 1 thread
+//     defaults 256000, at least 1000 timed steps (after 500 warm-up steps), 1 thread
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -40,8 +45,8 @@ int main(int argc, char** argv) {
   const std::int64_t max_n = argc > 1 ? std::atoll(argv[1]) : 256000;
   const long steps = argc > 2 ? std::atol(argv[2]) : 1000;
   const int threads = argc > 3 ? std::atoi(argv[3]) : 1;
-  std::printf("%8s %8s %9s %7s %10s %12s %14s %12s\n", "N", "Lx [d]", "Ly [d]", "phi", "pack [s]",
-              "run [s]", "p-steps/s", "B/particle");
+  std::printf("%8s %8s %9s %7s %10s %8s %12s %14s %12s\n", "N", "Lx [d]", "Ly [d]", "phi",
+              "pack [s]", "steps", "best run [s]", "p-steps/s", "B/particle");
   for (std::int64_t n : {1000, 4000, 16000, 64000, 256000}) {
     if (n > max_n) break;
     model::SystemSizeInput in;
@@ -67,14 +72,19 @@ int main(int argc, char** argv) {
     p.threads = threads;
     dem::Simulation sim(scene, p, packed.state);
     sim.run(500);
-    const auto t0 = std::chrono::steady_clock::now();
-    sim.run(steps);
-    const double run_s = seconds_since(t0);
+    const long timed = std::max<long>(steps, static_cast<long>(4e7 / double(n)));
+    double run_s = 0.0;
+    for (int repeat = 0; repeat < 3; ++repeat) {
+      const auto t0 = std::chrono::steady_clock::now();
+      sim.run(timed);
+      const double t = seconds_since(t0);
+      run_s = repeat == 0 ? t : std::min(run_s, t);
+    }
     const double particles = double(packed.state.size());
     const double bytes = (peak_rss_mib() - rss0) * 1024.0 * 1024.0 / particles;
-    std::printf("%8lld %8.0f %9.2f %7.4f %10.2f %12.2f %14.4g %12.0f\n", static_cast<long long>(n),
-                scene.lx, scene.ly, packed.phi, pack_s, run_s, particles * double(steps) / run_s,
-                bytes);
+    std::printf("%8lld %8.0f %9.2f %7.4f %10.2f %8ld %12.3f %14.4g %12.0f\n",
+                static_cast<long long>(n), scene.lx, scene.ly, packed.phi, pack_s, timed, run_s,
+                particles * double(timed) / run_s, bytes);
     std::fflush(stdout);
   }
   return 0;

@@ -31,13 +31,14 @@
 // (BottomFriction::NaiveSign) for comparison; it jitters around v = 0.
 //
 // Parallel structure: one OpenMP team per chunk of steps, static ranges of
-// disk ids per thread, explicit barriers between the phases
-//   A kick + drift (+ displacement for the Verlet skin)
+// disk ids per thread, two barriers per step between the phases
+//   A kick + drift (+ displacement for the Verlet skin)          | barrier
 //   B neighbour rebuild when a disk may have moved half the skin
 //   C disk-disk pair forces (one per pair, into pair arrays; each thread an
 //     equal share of the pairs)
-//   D intruder-disk pair forces (one thread; ~100 pairs per intruder)
+//   D intruder-disk pair forces (one thread; ~100 pairs per intruder) | barrier
 //   E per-disk gather in ascending partner id, then the second half kick
+// and none after E: the next A of a thread reads only the disks it kicked.
 // No floating-point sum depends on the thread count.
 //
 // Speed: the three per-step loops (kick + drift, pair forces, kick) are free
@@ -46,8 +47,11 @@
 // the bottom, wrapped across the boundary) are mask selects (dem/select.h).
 // The pair loop runs flat over the pairs of the half list. With
 // GRANUDRAG_ARCH=x86-64-v3 the compiler vectorises all three, four elements
-// per instruction; each lane does the arithmetic of one element in the same
-// order, so the bits are those of the portable build.
+// per instruction. The portable build (SSE2 only) runs them on Lane2, two
+// elements per instruction, written out since the compiler does not
+// vectorise the pair loop's indexed loads there (dem/lanes.h). Each lane
+// does the arithmetic of one element in the same order, so the bits are
+// those of a one-element-at-a-time loop in every build.
 #include "dem/simulation.h"
 
 #include <omp.h>
