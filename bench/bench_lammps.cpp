@@ -29,9 +29,9 @@
 //
 //   bench_lammps [steps] [pairs] [workdir]
 //     defaults 5000 steps, 3 interleaved pairs per setting, /tmp/granudrag-lammps
-//   bench_lammps --ours-only [steps] [repeats]
+//   bench_lammps --ours-only [steps] [repeats] [off|on|both]
 //     granudrag alone on the same start state (1 thread, bottom friction off
-//     and on), for profiling: no LAMMPS needed
+//     and/or on), for profiling: no LAMMPS needed
 #include <sys/stat.h>
 #include <sys/wait.h>
 
@@ -195,8 +195,9 @@ Timing run_granudrag(const Scene& scene, const DynamicsParams& p, const State& s
 }
 
 int ours_only(const Scene& scene, const DynamicsParams& p, const State& start, long steps,
-              int repeats) {
+              int repeats, const std::string& which) {
   for (bool friction : {false, true}) {
+    if (which == (friction ? "off" : "on")) continue;
     DynamicsParams q = p;
     q.bottom_friction = friction ? BottomFriction::NaiveSign : BottomFriction::Off;
     q.threads = 1;
@@ -232,7 +233,7 @@ int main(int argc, char** argv) {
     p.intruder_motion = IntruderMotion::Independent;
     const State start = warmed_start(scene, p);
     return ours_only(scene, p, start, argc > 2 ? std::atol(argv[2]) : 5000,
-                     argc > 3 ? std::atoi(argv[3]) : 3);
+                     argc > 3 ? std::atoi(argv[3]) : 3, argc > 4 ? argv[4] : "both");
   }
   const long steps = argc > 1 ? std::atol(argv[1]) : 5000;
   const int pairs = argc > 2 ? std::atoi(argv[2]) : 3;
