@@ -79,12 +79,13 @@ InstabilityError::InstabilityError(std::int64_t step, std::int64_t particle,
 
 namespace {
 
-// Whether the build vectorises the hot loops (x86-64-v3). There every
-// element computes both outcomes and a mask selects one; the portable build
-// runs the loops one element at a time, and there a branch that skips the
-// discarded work (the square root and division of an open pair or a stuck
-// disk) is cheaper. Both give the same values; the golden-hash tests run in
-// both builds.
+// Whether the compiler vectorises the hot loops (x86-64-v3). There every
+// element computes both outcomes and a mask selects one. The portable build
+// runs the bulk of each loop on Lane2 (two elements per SSE2 instruction,
+// both outcomes selected in the same way) and the remainder, one element,
+// with a branch that skips the discarded work (the square root and division
+// of an open pair or a stuck disk). All give the same values; the
+// golden-hash tests run in both builds.
 #if defined(__AVX2__)
 constexpr bool kVectorisedLoops = true;
 #else
