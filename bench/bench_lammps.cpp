@@ -222,15 +222,22 @@ State warmed_start(const Scene& scene, const DynamicsParams& p) {
   return warm.state();
 }
 
+// The benchmark's dynamics: rotating disks, F_drag = 2.5e-2 k_n d, each
+// intruder on its own (as the LAMMPS side moves them).
+DynamicsParams benchmark_dynamics() {
+  DynamicsParams p;
+  p.drag_force = 2.5e-2;
+  p.rotation = true;
+  p.intruder_motion = IntruderMotion::Independent;
+  return p;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "--ours-only") {
     const Scene scene = paper_scene();
-    DynamicsParams p;
-    p.drag_force = 2.5e-2;
-    p.rotation = true;
-    p.intruder_motion = IntruderMotion::Independent;
+    const DynamicsParams p = benchmark_dynamics();
     const State start = warmed_start(scene, p);
     return ours_only(scene, p, start, argc > 2 ? std::atol(argv[2]) : 5000,
                      argc > 3 ? std::atoi(argv[3]) : 3, argc > 4 ? argv[4] : "both");
@@ -245,10 +252,7 @@ int main(int argc, char** argv) {
   }
 
   const Scene scene = paper_scene();
-  DynamicsParams p;
-  p.drag_force = 2.5e-2;
-  p.rotation = true;
-  p.intruder_motion = IntruderMotion::Independent;
+  const DynamicsParams p = benchmark_dynamics();
   const State start = warmed_start(scene, p);
   const double dt = default_time_step(scene, p.contact);
   const std::size_t n = start.size();
