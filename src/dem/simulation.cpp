@@ -729,6 +729,35 @@ template <class Law, class V>
   return touching;
 }
 
+// The input of a disk pair (of two, one per lane, for V = Lane2), read
+// through at_i(a) and at_j(a), the values of per-disk array a at the pair's
+// i and j; ri and rj receive the radii.
+template <bool kRot, class V, class AtI, class AtJ>
+[[gnu::always_inline]] inline PairInput<V> disk_pair_input(
+    AtI at_i, AtJ at_j, const double* __restrict X, const double* __restrict Y,
+    const double* __restrict R, const double* __restrict VPX, const double* __restrict VPY,
+    const double* __restrict VHX, const double* __restrict VHY, const double* __restrict OMP,
+    const double* __restrict OMH, const double box, const double half_box, V& ri, V& rj) {
+  ri = at_i(R);
+  rj = at_j(R);
+  PairInput<V> in;
+  in.dx = minimum_image(at_i(X) - at_j(X), box, half_box);
+  in.dy = at_i(Y) - at_j(Y);
+  in.rc = ri + rj;
+  in.dvx = at_i(VPX) - at_j(VPX);
+  in.dvy = at_i(VPY) - at_j(VPY);
+  in.dhx = at_i(VHX) - at_j(VHX);
+  in.dhy = at_i(VHY) - at_j(VHY);
+  if constexpr (kRot) {
+    in.spin_full = ri * at_i(OMP) + rj * at_j(OMP);
+    in.spin_half = ri * at_i(OMH) + rj * at_j(OMH);
+  } else {
+    in.spin_full = V{};
+    in.spin_half = V{};
+  }
+  return in;
+}
+
 // One flat loop over the pairs q0..q1 of the half list: i and j are both
 // read through index arrays, so the body is the same for every pair and has
 // no branch; an x86-64-v3 build vectorises it with gathers (each lane is one
@@ -752,24 +781,15 @@ int disk_pair_loop(std::int32_t q0, std::int32_t q1, const std::int32_t* __restr
     // by lane; the last odd pair falls to the one-pair loop below.
     for (; q + 1 < q1; q += 2) {
       const std::int32_t i0 = own[q], i1 = own[q + 1], j0 = nb[q], j1 = nb[q + 1];
-      auto at_i = [&](const double* a) { return Lane2{a[i0], a[i1]}; };
-      auto at_j = [&](const double* a) { return Lane2{a[j0], a[j1]}; };
-      const Lane2 ri = at_i(R), rj = at_j(R);
-      PairInput<Lane2> in;
-      in.dx = minimum_image(at_i(X) - at_j(X), box, half_box);
-      in.dy = at_i(Y) - at_j(Y);
-      in.rc = ri + rj;
-      in.dvx = at_i(VPX) - at_j(VPX);
-      in.dvy = at_i(VPY) - at_j(VPY);
-      in.dhx = at_i(VHX) - at_j(VHX);
-      in.dhy = at_i(VHY) - at_j(VHY);
-      if constexpr (kRot) {
-        in.spin_full = ri * at_i(OMP) + rj * at_j(OMP);
-        in.spin_half = ri * at_i(OMH) + rj * at_j(OMH);
-      } else {
-        in.spin_full = Lane2{};
-        in.spin_half = Lane2{};
-      }
+      Lane2 ri, rj;
+      const PairInput<Lane2> in = disk_pair_input<kRot>(
+          [&](const double* a) {
+            return Lane2{a[i0], a[i1]};
+          },
+          [&](const double* a) {
+            return Lane2{a[j0], a[j1]};
+          },
+          X, Y, R, VPX, VPY, VHX, VHY, OMP, OMH, box, half_box, ri, rj);
       Lane2 xi = {pxi[q], pxi[q + 1]};
       PairOutput<Lane2> o;
       evaluate_pair(lw, in, h, xi, o);
@@ -788,34 +808,21 @@ int disk_pair_loop(std::int32_t q0, std::int32_t q1, const std::int32_t* __restr
   }
   for (; q < q1; ++q) {
     const std::int32_t i = own[q], j = nb[q];
-    const double ri = R[i], rj = R[j];
+    double ri, rj;
+    const PairInput<double> in = disk_pair_input<kRot>(
+        [&](const double* a) { return a[i]; }, [&](const double* a) { return a[j]; }, X, Y, R, VPX,
+        VPY, VHX, VHY, OMP, OMH, box, half_box, ri, rj);
     if constexpr (!kVectorisedLoops) {
-      // Scalar code: an open pair is zero force and a zero spring, without
-      // the square root and division (the values evaluate_pair selects).
-      const double ddx = minimum_image(X[i] - X[j], box, half_box), ddy = Y[i] - Y[j];
-      const double rc = ri + rj;
-      if (ddx * ddx + ddy * ddy >= rc * rc) {
+      // One pair at a time: an open pair is zero force and a zero spring,
+      // without the square root and division (the values evaluate_pair
+      // selects).
+      if (in.dx * in.dx + in.dy * in.dy >= in.rc * in.rc) {
         pxi[q] = 0.0;
         ofx[q] = 0.0;
         ofy[q] = 0.0;
         if constexpr (kRot) oft[q] = 0.0;
         continue;
       }
-    }
-    PairInput in;
-    in.dx = minimum_image(X[i] - X[j], box, half_box);
-    in.dy = Y[i] - Y[j];
-    in.rc = ri + rj;
-    in.dvx = VPX[i] - VPX[j];
-    in.dvy = VPY[i] - VPY[j];
-    in.dhx = VHX[i] - VHX[j];
-    in.dhy = VHY[i] - VHY[j];
-    if constexpr (kRot) {
-      in.spin_full = ri * OMP[i] + rj * OMP[j];
-      in.spin_half = ri * OMH[i] + rj * OMH[j];
-    } else {
-      in.spin_full = 0.0;
-      in.spin_half = 0.0;
     }
     PairOutput o;
     evaluate_pair(lw, in, h, pxi[q], o);
