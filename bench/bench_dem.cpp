@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
     double best = 0.0;
     std::int64_t rebuilds = 0;
     std::size_t contacts = 0;
+    std::int64_t listed = 0;
     for (int r = 0; r < repeats; ++r) {
       Simulation sim(scene, p, start);
       const auto t0 = std::chrono::steady_clock::now();
@@ -63,13 +64,14 @@ int main(int argc, char** argv) {
       best = std::max(best, particles * static_cast<double>(steps) / sec);
       rebuilds = sim.neighbor_rebuilds();
       contacts = sim.contacts().size();
+      listed = sim.neighbor_pairs();
     }
     if (threads == 1) rate1 = best;
     std::printf(
         "threads %d: %.3e particle-steps/s (best of %d x %ld steps; %lld list rebuilds, %zu "
-        "contacts)%s\n",
+        "contacts of %lld listed pairs)%s\n",
         threads, best, repeats, steps, static_cast<long long>(rebuilds), contacts,
-        threads == 1 ? "" : "");
+        static_cast<long long>(listed), threads == 1 ? "" : "");
     if (threads == 2) std::printf("speed-up on 2 threads: %.2fx\n", best / rate1);
   }
   rusage ru{};

@@ -29,9 +29,10 @@
 //
 //   bench_lammps [steps] [pairs] [workdir]
 //     defaults 5000 steps, 3 interleaved pairs per setting, /tmp/granudrag-lammps
-//   bench_lammps --ours-only [steps] [repeats] [off|on|both]
-//     granudrag alone on the same start state (1 thread, bottom friction off
-//     and/or on), for profiling: no LAMMPS needed
+//   bench_lammps --ours-only [steps] [repeats] [off|on|both] [skin] [threads]
+//     granudrag alone on the same start state (bottom friction off and/or
+//     on; default skin, 1 thread), for profiling and for choosing the
+//     neighbour skin: no LAMMPS needed
 #include <sys/stat.h>
 #include <sys/wait.h>
 
@@ -57,6 +58,7 @@ constexpr double kPi = 3.14159265358979323846;
 struct Timing {
   double seconds = 0.0;       // time-stepping loop only
   double displacement = 0.0;  // mean intruder x displacement over the run, d
+  long long rebuilds = 0;     // neighbour-list rebuilds (ours)
 };
 
 double median(std::vector<double> v) {
@@ -191,6 +193,7 @@ Timing run_granudrag(const Scene& scene, const DynamicsParams& p, const State& s
   Timing t;
   t.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   t.displacement = 0.5 * (sim.intruder_x(0) + sim.intruder_x(1)) - x0;
+  t.rebuilds = sim.neighbor_rebuilds();
   return t;
 }
 
@@ -200,15 +203,14 @@ int ours_only(const Scene& scene, const DynamicsParams& p, const State& start, l
     if (which == (friction ? "off" : "on")) continue;
     DynamicsParams q = p;
     q.bottom_friction = friction ? BottomFriction::NaiveSign : BottomFriction::Off;
-    q.threads = 1;
     double best = 0.0;
     Timing t;
     for (int k = 0; k < repeats; ++k) {
       t = run_granudrag(scene, q, start, steps);
       best = std::max(best, double(start.size()) * double(steps) / t.seconds);
     }
-    std::printf("%-18s best of %d: %.4g particle-steps/s, dx %.4f d\n",
-                friction ? "on (sign law)" : "off", repeats, best, t.displacement);
+    std::printf("%-18s best of %d: %.4g particle-steps/s, dx %.4f d, %lld list rebuilds\n",
+                friction ? "on (sign law)" : "off", repeats, best, t.displacement, t.rebuilds);
   }
   return 0;
 }
@@ -239,7 +241,10 @@ int main(int argc, char** argv) {
     const Scene scene = paper_scene();
     const DynamicsParams p = benchmark_dynamics();
     const State start = warmed_start(scene, p);
-    return ours_only(scene, p, start, argc > 2 ? std::atol(argv[2]) : 5000,
+    DynamicsParams timed = p;
+    timed.threads = argc > 6 ? std::atoi(argv[6]) : 1;
+    if (argc > 5) timed.neighbor_skin = std::atof(argv[5]);
+    return ours_only(scene, timed, start, argc > 2 ? std::atol(argv[2]) : 5000,
                      argc > 3 ? std::atoi(argv[3]) : 3, argc > 4 ? argv[4] : "both");
   }
   const long steps = argc > 1 ? std::atol(argv[1]) : 5000;

@@ -50,80 +50,140 @@ void CellGrid::bin(const double* x, const double* y, std::int32_t n) {
 }
 
 void build_half_list(const CellGrid& grid, const DiskArrays& d, double skin, HalfList& out,
-                     std::vector<std::vector<std::int32_t>>& scratch) {
+                     ListScratch& scratch) {
   const int nt = omp_get_num_threads();
   const int tid = omp_get_thread_num();
   const std::int32_t n = d.n;
 #pragma omp single
-  {
-    if (static_cast<int>(scratch.size()) < nt) scratch.resize(nt);
-    out.row_start.assign(static_cast<std::size_t>(n) + 1, 0);
-  }
+  if (static_cast<int>(scratch.threads.size()) < nt) scratch.threads.resize(nt);
   const std::int32_t i0 = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * tid / nt);
   const std::int32_t i1 = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * (tid + 1) / nt);
-  std::vector<std::int32_t>& local = scratch[tid];
-  local.clear();
+  ListScratch::PerThread& mine = scratch.threads[tid];
+  {
+    // Cell-ordered copies (each thread a static part; the loop's barrier
+    // ends it).
+    const std::int32_t m = grid.order_size();
+#pragma omp single
+    {
+      scratch.x.resize(m);
+      scratch.y.resize(m);
+      scratch.radius.resize(m);
+      scratch.id.resize(m);
+      scratch.fixed.resize(m);
+    }
+    const std::int32_t* order = grid.order();
+#pragma omp for schedule(static)
+    for (std::int32_t k = 0; k < m; ++k) {
+      const std::int32_t j = order[k];
+      scratch.x[k] = d.x[j];
+      scratch.y[k] = d.y[j];
+      scratch.radius[k] = d.radius[j];
+      scratch.id[k] = j;
+      scratch.fixed[k] = d.fixed[j];
+    }
+  }
+  const double* const sx = scratch.x.data();
+  const double* const sy = scratch.y.data();
+  const double* const sr = scratch.radius.data();
+  const std::int32_t* const sid = scratch.id.data();
+  const std::uint8_t* const sf = scratch.fixed.data();
+  std::vector<std::int32_t>& rows = mine.rows;
+  mine.row_len.resize(static_cast<std::size_t>(i1 - i0));
+  mine.in_next.assign(static_cast<std::size_t>(n), 0);
+  std::size_t used = 0;
   const double half_lx = 0.5 * d.lx;
   const int nx = grid.nx(), ny = grid.ny();
+  // The candidates of one row of cells: one run of the cell order, or two
+  // where the three columns wrap around the periodic edge.
+  const auto scan = [&](std::int32_t k0, std::int32_t k1, std::int32_t i, double xi, double yi,
+                        double ri, bool fi) {
+    if (rows.size() < used + static_cast<std::size_t>(k1 - k0))
+      rows.resize(2 * (used + static_cast<std::size_t>(k1 - k0)) + 64);
+    std::int32_t* const buf = rows.data();
+    // Every candidate is written and kept by advancing the count: the three
+    // tests vary from candidate to candidate and would be mispredicted
+    // branches.
+    for (std::int32_t k = k0; k < k1; ++k) {
+      const std::int32_t j = sid[k];
+      const double dx = minimum_image(xi - sx[k], d.lx, half_lx);
+      const double dy = yi - sy[k];
+      const double cut = ri + sr[k] + skin;
+      const bool keep = (j > i) & !(fi & (sf[k] != 0)) & (dx * dx + dy * dy < cut * cut);
+      buf[used] = j;
+      used += keep;
+    }
+  };
   for (std::int32_t i = i0; i < i1; ++i) {
-    const std::size_t row_begin = local.size();
+    const std::size_t row_begin = used;
     const double xi = d.x[i], yi = d.y[i], ri = d.radius[i];
     const bool fi = d.fixed[i] != 0;
     const int cx = grid.cell_x(xi), cy = grid.cell_y(yi);
-    const int dx_lo = nx >= 3 ? -1 : 0, dx_hi = nx >= 3 ? 1 : 0;
-    for (int oy = -1; oy <= 1; ++oy) {
-      const int yy = cy + oy;
-      if (yy < 0 || yy >= ny) continue;
-      for (int ox = dx_lo; ox <= dx_hi; ++ox) {
-        int xx = cx + ox;
-        if (xx < 0) xx += nx;
-        if (xx >= nx) xx -= nx;
-        for (const std::int32_t* it = grid.begin(xx, yy); it != grid.end(xx, yy); ++it) {
-          const std::int32_t j = *it;
-          if (j <= i) continue;
-          if (fi && d.fixed[j]) continue;
-          const double dx = minimum_image(xi - d.x[j], d.lx, half_lx);
-          const double dy = yi - d.y[j];
-          const double cut = ri + d.radius[j] + skin;
-          if (dx * dx + dy * dy < cut * cut) local.push_back(j);
-        }
+    for (int yy = std::max(0, cy - 1); yy <= std::min(ny - 1, cy + 1); ++yy) {
+      if (nx < 3) {
+        scan(grid.cell_start(0, yy), grid.cell_start(nx, yy), i, xi, yi, ri, fi);
+      } else if (cx == 0) {
+        scan(grid.cell_start(0, yy), grid.cell_start(2, yy), i, xi, yi, ri, fi);
+        scan(grid.cell_start(nx - 1, yy), grid.cell_start(nx, yy), i, xi, yi, ri, fi);
+      } else if (cx == nx - 1) {
+        scan(grid.cell_start(0, yy), grid.cell_start(1, yy), i, xi, yi, ri, fi);
+        scan(grid.cell_start(nx - 2, yy), grid.cell_start(nx, yy), i, xi, yi, ri, fi);
+      } else {
+        scan(grid.cell_start(cx - 1, yy), grid.cell_start(cx + 2, yy), i, xi, yi, ri, fi);
       }
     }
-    // Rows short: insertion sort into ascending j.
-    for (std::size_t a = row_begin + 1; a < local.size(); ++a) {
-      const std::int32_t v = local[a];
+    std::int32_t* const buf = rows.data();
+    // Rows are short: insertion sort into ascending j.
+    for (std::size_t a = row_begin + 1; a < used; ++a) {
+      const std::int32_t v = buf[a];
       std::size_t b = a;
-      while (b > row_begin && local[b - 1] > v) {
-        local[b] = local[b - 1];
+      while (b > row_begin && buf[b - 1] > v) {
+        buf[b] = buf[b - 1];
         --b;
       }
-      local[b] = v;
+      buf[b] = v;
     }
-    out.row_start[i + 1] = static_cast<std::int32_t>(local.size() - row_begin);
+    mine.row_len[i - i0] = static_cast<std::int32_t>(used - row_begin);
+    for (std::size_t a = row_begin; a < used; ++a) ++mine.in_next[buf[a]];
   }
 #pragma omp barrier
 #pragma omp single
   {
-    for (std::int32_t i = 0; i < n; ++i) out.row_start[i + 1] += out.row_start[i];
-    out.nbr.resize(out.row_start[n]);
+    // Row starts in thread order; the transpose's starts per partner j,
+    // and each thread's first slot for j after the threads before it.
+    out.row_start.resize(static_cast<std::size_t>(n) + 1);
+    out.row_start[0] = 0;
+    std::int32_t at = 0;
+    for (int t = 0; t < nt; ++t) {
+      const std::int32_t t0 = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * t / nt);
+      for (std::size_t k = 0; k < scratch.threads[t].row_len.size(); ++k) {
+        at += scratch.threads[t].row_len[k];
+        out.row_start[t0 + static_cast<std::int32_t>(k) + 1] = at;
+      }
+    }
+    out.in_start.resize(static_cast<std::size_t>(n) + 1);
+    out.in_start[0] = 0;
+    std::int32_t slot = 0;
+    for (std::int32_t j = 0; j < n; ++j) {
+      for (int t = 0; t < nt; ++t) {
+        std::int32_t& c = scratch.threads[t].in_next[j];
+        const std::int32_t count = c;
+        c = slot;
+        slot += count;
+      }
+      out.in_start[j + 1] = slot;
+    }
+    out.nbr.resize(static_cast<std::size_t>(at));
+    out.owner.resize(static_cast<std::size_t>(at));
+    out.in_pair.resize(static_cast<std::size_t>(at));
   }
-  std::copy(local.begin(), local.end(), out.nbr.begin() + out.row_start[i0]);
+  const std::int32_t p0 = out.row_start[i0];
+  std::copy(rows.begin(), rows.begin() + static_cast<std::ptrdiff_t>(used), out.nbr.begin() + p0);
+  for (std::int32_t i = i0; i < i1; ++i)
+    for (std::int32_t q = out.row_start[i]; q < out.row_start[i + 1]; ++q) {
+      out.owner[q] = i;
+      out.in_pair[mine.in_next[rows[q - p0]]++] = q;
+    }
 #pragma omp barrier
-}
-
-void build_transpose(HalfList& list, std::int32_t n) {
-  list.in_start.assign(static_cast<std::size_t>(n) + 1, 0);
-  for (const std::int32_t j : list.nbr) ++list.in_start[j + 1];
-  for (std::int32_t i = 0; i < n; ++i) list.in_start[i + 1] += list.in_start[i];
-  list.in_pair.resize(list.nbr.size());
-  list.owner.resize(list.nbr.size());
-  for (std::int32_t i = 0; i < n; ++i)
-    std::fill(list.owner.begin() + list.row_start[i], list.owner.begin() + list.row_start[i + 1],
-              i);
-  std::vector<std::int32_t> fill(list.in_start.begin(), list.in_start.end() - 1);
-  for (std::int32_t i = 0; i < n; ++i)
-    for (std::int32_t p = list.row_start[i]; p < list.row_start[i + 1]; ++p)
-      list.in_pair[fill[list.nbr[p]]++] = p;
 }
 
 void transfer_springs(const HalfList& old_list, const std::vector<double>& old_xi,

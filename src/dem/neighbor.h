@@ -46,6 +46,12 @@ class CellGrid {
   const std::int32_t* end(int cx, int cy) const {
     return order_.data() + start_[cy * nx_ + cx + 1];
   }
+  // Disks in cell order (cells row by row, ids ascending within a cell) and
+  // the position in that order where cell (cx, cy) starts; cx may be nx for
+  // the end of row cy.
+  const std::int32_t* order() const { return order_.data(); }
+  std::int32_t order_size() const { return static_cast<std::int32_t>(order_.size()); }
+  std::int32_t cell_start(int cx, int cy) const { return start_[cy * nx_ + cx]; }
 
  private:
   double lx_ = 0, y_lo_ = 0, cw_ = 1, ch_ = 1;
@@ -73,13 +79,31 @@ struct DiskArrays {
   double lx;
 };
 
-// Pairs (i < j) with |r_i - r_j| < r_i + r_j + skin, minimum image in x.
-// scratch: one buffer per thread, kept between calls.
-void build_half_list(const CellGrid& grid, const DiskArrays& d, double skin, HalfList& out,
-                     std::vector<std::vector<std::int32_t>>& scratch);
+// Per-thread buffers of build_half_list, kept between calls so that a
+// rebuild allocates nothing once the lists have reached their size.
+struct ListScratch {
+  struct PerThread {
+    std::vector<std::int32_t> rows;     // the thread's rows, concatenated
+    std::vector<std::int32_t> row_len;  // length of each of its rows
+    std::vector<std::int32_t> in_next;  // per disk j: its pairs from these rows, then the
+                                        // next free slot of in_pair for them
+  };
+  std::vector<PerThread> threads;
+  // Positions, radii and wall flags in the grid's cell order, so that the
+  // candidates of a row of three cells are read as one contiguous run.
+  std::vector<double> x, y, radius;
+  std::vector<std::int32_t> id;
+  std::vector<std::uint8_t> fixed;
+};
 
-// Fills in_start / in_pair from row_start / nbr. Serial, O(pairs).
-void build_transpose(HalfList& list, std::int32_t n);
+// Pairs (i < j) with |r_i - r_j| < r_i + r_j + skin, minimum image in x,
+// with the owner of every pair and the transpose (in_start / in_pair), from
+// a grid binned at these positions. Each thread builds the rows of its
+// static range of disks and counts, per partner, the pairs it found; the
+// transpose is then filled with the threads' pairs in thread order, which
+// is ascending owner id, so the list is the same for any thread count.
+void build_half_list(const CellGrid& grid, const DiskArrays& d, double skin, HalfList& out,
+                     ListScratch& scratch);
 
 // Copies the tangential springs of pairs present in both lists (rows sorted).
 void transfer_springs(const HalfList& old_list, const std::vector<double>& old_xi,

@@ -237,7 +237,7 @@ PackResult pack(const Scene& scene, const PackParams& pp, std::uint64_t seed,
     it = 0;
     max_ov = 0.0;
     HalfList list;
-    std::vector<std::vector<std::int32_t>> scratch;
+    ListScratch scratch;
     std::vector<double> xref, yref, pfx, pfy;
     std::vector<double> fx(b.n_mobile, 0.0), fy(b.n_mobile, 0.0), vx(b.n_mobile, 0.0),
         vy(b.n_mobile, 0.0);
@@ -246,7 +246,6 @@ PackResult pack(const Scene& scene, const PackParams& pp, std::uint64_t seed,
       build_half_list(grid,
                       DiskArrays{b.x.data(), b.y.data(), b.r.data(), b.fixed.data(), b.n, b.lx},
                       skin, list, scratch);
-      build_transpose(list, b.n);
       xref = b.x;
       yref = b.y;
     };

@@ -386,7 +386,10 @@ struct Simulation::Impl {
   HalfList list, list_old;
   std::vector<double> xi, xi_old, pfx, pfy, pft;
   std::vector<double> xref, yref;
-  std::vector<std::vector<std::int32_t>> scratch;
+  ListScratch scratch;
+  // Thread t owns disks [share[t], share[t + 1]): it kicks and gathers them
+  // and computes the pairs of their rows.
+  std::vector<std::int32_t> share;
   struct IntruderContacts {
     std::vector<std::int32_t> cand, cand_old;
     std::vector<double> xi, xi_old, fx, fy, ft;
@@ -409,11 +412,13 @@ struct Simulation::Impl {
   void kick_drift(std::int32_t i0, std::int32_t i1, ThreadSlot& slot);
   void intruder_kick_drift(double& idisp);
   void rebuild_disks();  // collective
+  void compute_shares(int nt);
   void rebuild_intruders();
   template <bool kRot>
-  void pair_forces(int tid, int nt, ThreadSlot& slot);
+  void pair_forces(std::int32_t i0, std::int32_t i1, ThreadSlot& slot);  // rows [i0, i1)
   template <bool kRot>
-  void intruder_forces(int& overlap_flag);
+  int intruder_contacts(std::int32_t i0, std::int32_t i1);  // returns the overlap flag
+  void intruder_totals();
   template <bool kRot>
   void gather_kick(std::int32_t i0, std::int32_t i1, ThreadSlot& slot);
   void intruder_kick();
@@ -589,7 +594,6 @@ void Simulation::Impl::rebuild_disks() {
   build_half_list(grid, arrays(), p.neighbor_skin, list, scratch);
 #pragma omp single
   {
-    build_transpose(list, n);
     const std::size_t np = list.pairs();
     pfx.assign(np, 0.0);
     pfy.assign(np, 0.0);
@@ -597,8 +601,30 @@ void Simulation::Impl::rebuild_disks() {
     xref = x;
     yref = y;
     ++rebuilds;
+    compute_shares(omp_get_num_threads());
   }
   transfer_springs(list_old, xi_old, list, xi, n);
+}
+
+// Contiguous shares of disks of equal work: a disk's row of pairs, plus its
+// kick and gather (worth about two pairs) for a mobile disk. Ids follow the
+// packer's spatial order, so a share is a band of the box: a thread reads
+// and writes mostly its own disks, and only the pairs across a band's edge
+// (and the intruder contacts there) move data between cores. Shares that
+// do not match the pairs a thread computes cost twice the time on two
+// cores. Which thread does what changes no bit of any result.
+void Simulation::Impl::compute_shares(int nt) {
+  constexpr std::int64_t kDiskWork = 2;
+  share.assign(static_cast<std::size_t>(nt) + 1, n);
+  share[0] = 0;
+  if (nt == 1 || list.row_start.size() != static_cast<std::size_t>(n) + 1) return;
+  const std::int64_t total = static_cast<std::int64_t>(list.pairs()) + kDiskWork * n_mobile;
+  std::int64_t done = 0;
+  int t = 1;
+  for (std::int32_t i = 0; i < n && t < nt; ++i) {
+    done += list.row_start[i + 1] - list.row_start[i] + (i < n_mobile ? kDiskWork : 0);
+    while (t < nt && done * nt >= total * t) share[t++] = i + 1;
+  }
 }
 
 // Serial (called inside `omp single` or outside any team). Uses the grid
@@ -834,15 +860,11 @@ int disk_pair_loop(std::int32_t q0, std::int32_t q1, const std::int32_t* __restr
   return flag;
 }
 
-// Thread tid of nt takes an equal share of the pairs (not of the rows: row i
-// holds only partners j > i, so with ids in random spatial order the first
-// half of the rows holds three quarters of the pairs). Each pair's result
-// does not depend on who computes it.
+// The pairs of rows [i0, i1), the disks of the calling thread's share. Each
+// pair's result does not depend on who computes it.
 template <bool kRot>
-void Simulation::Impl::pair_forces(int tid, int nt, ThreadSlot& slot) {
-  const std::int64_t pairs = static_cast<std::int64_t>(list.pairs());
-  const auto q0 = static_cast<std::int32_t>(pairs * tid / nt);
-  const auto q1 = static_cast<std::int32_t>(pairs * (tid + 1) / nt);
+void Simulation::Impl::pair_forces(std::int32_t i0, std::int32_t i1, ThreadSlot& slot) {
+  const std::int32_t q0 = list.row_start[i0], q1 = list.row_start[i1];
   slot.overlap_flag = disk_pair_loop<kRot>(
       q0, q1, list.owner.data(), list.nbr.data(), x.data(), y.data(), radius.data(), vpx.data(),
       vpy.data(), vhx.data(), vhy.data(), kRot ? omp.data() : nullptr, kRot ? omh.data() : nullptr,
@@ -850,15 +872,22 @@ void Simulation::Impl::pair_forces(int tid, int nt, ThreadSlot& slot) {
       overlap_limit);
 }
 
-// Serial. Intruder k is "i" of each pair (n points from the disk to the
-// intruder centre); the disk receives the negative force.
+// The intruder contacts of the disks [i0, i1) (a thread's share: the
+// candidates are sorted by id, so that is a contiguous range of each list).
+// Intruder k is "i" of each pair (n points from the disk to the intruder
+// centre); the disk receives the negative force, accumulated over the
+// intruders in the order k = 0, 1, ... as when one thread does all.
 template <bool kRot>
-void Simulation::Impl::intruder_forces(int& overlap_flag) {
+int Simulation::Impl::intruder_contacts(std::int32_t i0, std::int32_t i1) {
+  int overlap_flag = 0;
   for (int k = 0; k < ni; ++k) {
     IntruderContacts& c = ic[k];
     const double R = iradius[k];
-    double sx = 0.0, sy = 0.0;
-    for (std::size_t q = 0; q < c.cand.size(); ++q) {
+    const auto q0 = static_cast<std::size_t>(std::lower_bound(c.cand.begin(), c.cand.end(), i0) -
+                                             c.cand.begin());
+    const auto q1 = static_cast<std::size_t>(std::lower_bound(c.cand.begin(), c.cand.end(), i1) -
+                                             c.cand.begin());
+    for (std::size_t q = q0; q < q1; ++q) {
       const std::int32_t j = c.cand[q];
       PairInput in;
       in.dx = minimum_image(ix[k] - x[j], lx, half_lx);
@@ -886,11 +915,23 @@ void Simulation::Impl::intruder_forces(int& overlap_flag) {
         c.fy[q] = 0.0;
         if constexpr (kRot) c.ft[q] = 0.0;
       }
-      sx += c.fx[q];
-      sy += c.fy[q];
       from_intruder_fx[j] -= c.fx[q];
       from_intruder_fy[j] -= c.fy[q];
       if constexpr (kRot) from_intruder_ft[j] += c.ft[q];
+    }
+  }
+  return overlap_flag;
+}
+
+// Contact force on each intruder: the sum over its candidates in list
+// order. Serial, after every share's intruder_contacts.
+void Simulation::Impl::intruder_totals() {
+  for (int k = 0; k < ni; ++k) {
+    const IntruderContacts& c = ic[k];
+    double sx = 0.0, sy = 0.0;
+    for (std::size_t q = 0; q < c.cand.size(); ++q) {
+      sx += c.fx[q];
+      sy += c.fy[q];
     }
     ifx[k] = sx;
     ify[k] = sy;
@@ -972,7 +1013,7 @@ void Simulation::Impl::advance(std::int64_t steps) {
 
 // Two barriers per step. The end of a step needs none: the next kick +
 // drift of a thread reads only its own disks, which its own gather and kick
-// just wrote (and thread 0 moves the intruders in both), and every read of
+// just wrote (and the last thread moves the intruders in both), and every read of
 // another thread's data comes after the next barrier. The watchdog flags
 // are read after the barrier that follows their writing: the drift's and
 // the previous step's kick's after the first, the pair forces' after the
@@ -983,19 +1024,18 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
   if (static_cast<int>(slots.size()) < threads) slots.assign(threads, ThreadSlot{});
   for (ThreadSlot& sl : slots) sl.overlap_flag = sl.drift_flag = sl.bad_flag = 0;
   double idisp_shared = 0.0;
-  int intruder_overlap = 0;
 #pragma omp parallel num_threads(threads)
   {
     const int nt = omp_get_num_threads();
     const int tid = omp_get_thread_num();
-    const std::int32_t i0 = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * tid / nt);
-    const std::int32_t i1 =
-        static_cast<std::int32_t>(static_cast<std::int64_t>(n) * (tid + 1) / nt);
+#pragma omp single
+    compute_shares(nt);
+    std::int32_t i0 = share[tid], i1 = share[tid + 1];
     ThreadSlot& slot = slots[tid];
     for (std::int64_t s = 0; s < steps; ++s) {
       // A: kick + drift.
       kick_drift(i0, i1, slot);
-      if (tid == 0) intruder_kick_drift(idisp_shared);
+      if (tid == nt - 1) intruder_kick_drift(idisp_shared);
 #pragma omp barrier
       // Watchdog: the previous step's second kick (`step` counts that step),
       // then this step's drift (step + 1 is the step being taken).
@@ -1019,7 +1059,11 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
       const bool rebuild_d = 2.0 * dmax > p.neighbor_skin || !std::isfinite(dmax);
       const bool rebuild_i =
           ni > 0 && (rebuild_d || idisp_shared + dmax + disp_at_intruder_build > p.intruder_skin);
-      if (rebuild_d) rebuild_disks();
+      if (rebuild_d) {
+        rebuild_disks();  // also new shares (collective, ends in a barrier)
+        i0 = share[tid];
+        i1 = share[tid + 1];
+      }
       if (rebuild_i) {
 #pragma omp single
         {
@@ -1028,14 +1072,12 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
           disp_at_intruder_build = keep;
         }
       }
-      // C + D: pair forces (the single's implicit barrier ends the phase).
-      pair_forces<kRot>(tid, nt, slot);
-#pragma omp single
-      {
-        intruder_overlap = 0;
-        intruder_forces<kRot>(intruder_overlap);
-      }
-      int overlap_flags = intruder_overlap;
+      // C + D: the pair forces and the intruder contacts of the thread's
+      // share of disks.
+      pair_forces<kRot>(i0, i1, slot);
+      slot.overlap_flag |= intruder_contacts<kRot>(i0, i1);
+#pragma omp barrier
+      int overlap_flags = 0;
       for (int t = 0; t < nt; ++t) overlap_flags |= slots[t].overlap_flag;
       if (overlap_flags) {
         if (tid == 0) error_step = step + 1;
@@ -1043,7 +1085,8 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
       }
       // E: gather + kick.
       gather_kick<kRot>(i0, i1, slot);
-      if (tid == 0) {
+      if (tid == nt - 1) {
+        intruder_totals();
         intruder_kick();
         ++step;
         time += dt;
@@ -1123,8 +1166,9 @@ void Simulation::Impl::initial_forces() {
   int flag = 0;
   auto body = [&](auto rot) {
     constexpr bool kRot = decltype(rot)::value;
-    pair_forces<kRot>(0, 1, slot);
-    intruder_forces<kRot>(flag);
+    pair_forces<kRot>(0, n, slot);
+    flag = intruder_contacts<kRot>(0, n);
+    intruder_totals();
     // Gather without kicking: reuse gather_kick on a copy of the velocities.
     std::vector<double> keep_vx = vx, keep_vy = vy, keep_om = omega;
     gather_kick<kRot>(0, n, slot);
@@ -1224,6 +1268,10 @@ double Simulation::intruder_fx(int k) const {
 double Simulation::intruder_fy(int k) const {
   return impl_->ify.at(k);
 }
+std::int64_t Simulation::neighbor_pairs() const {
+  return static_cast<std::int64_t>(impl_->list.pairs());
+}
+
 std::int64_t Simulation::neighbor_rebuilds() const {
   return impl_->rebuilds;
 }

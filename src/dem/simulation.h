@@ -119,6 +119,7 @@ class Simulation {
   double kinetic_energy() const;     // translational + rotational, mobile disks and intruders, k_n d^2
   double max_overlap() const;        // largest overlap of any open contact now, d
   std::int64_t neighbor_rebuilds() const;
+  std::int64_t neighbor_pairs() const;  // disk-disk pairs in the current half list
 
   State state() const;                        // the complete state
   std::vector<ContactRecord> contacts() const;  // open contacts with forces now
