@@ -8,18 +8,75 @@
 //     defaults 20000 steps, best of 3 repeats, the default Verlet skin and
 //     F_drag = 2.5e-2 k_n d, threads 1 and 2, no disk rotation (rotation = 1
 //     integrates it, as the paper configuration does).
+//   bench_dem --skin-scan [steps] [rounds] [drag] [rotation] skin...
+//     one thread, the same warmed-up state timed with each neighbour skin in
+//     turn, run by run (skin a, b, c, a, b, c, ...) so that the machine's
+//     changes of speed fall on all of them alike; best and median per skin.
+//     The skin changes no bit of a trajectory, only the work per step.
 #include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
+#include <vector>
 
+#include "core_latency.h"
 #include "dem/dem.h"
 
 using namespace granudrag::dem;
 
+namespace {
+
+int skin_scan(int argc, char** argv) {
+  const long steps = argc > 2 ? std::atol(argv[2]) : 3000;
+  const int rounds = argc > 3 ? std::atoi(argv[3]) : 7;
+  DynamicsParams p;
+  p.drag_force = argc > 4 ? std::atof(argv[4]) : 2.5e-2;
+  p.rotation = argc > 5 && std::atoi(argv[5]) != 0;
+  std::vector<double> skins;
+  for (int a = 6; a < argc; ++a) skins.push_back(std::atof(argv[a]));
+  if (skins.empty()) skins = {0.3, 0.2, 0.15, 0.1};
+  const Scene scene = paper_scene();
+  PackParams pp;
+  pp.target_phi = 0.80;
+  Simulation warm(scene, p, pack(scene, pp, 2024).state);
+  warm.run(20000);
+  const State start = warm.state();
+  std::printf("skin scan: F_drag = %.3g, rotation %s, %ld steps per run, %d rounds, 1 thread\n",
+              p.drag_force, p.rotation ? "on" : "off", steps, rounds);
+  std::vector<std::vector<double>> rates(skins.size());
+  std::vector<std::int64_t> rebuilds(skins.size()), listed(skins.size());
+  for (int r = 0; r < rounds; ++r)
+    for (std::size_t k = 0; k < skins.size(); ++k) {
+      DynamicsParams q = p;
+      q.neighbor_skin = skins[k];
+      Simulation sim(scene, q, start);
+      const auto t0 = std::chrono::steady_clock::now();
+      sim.run(steps);
+      const double sec =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      rates[k].push_back(static_cast<double>(start.size()) * static_cast<double>(steps) / sec);
+      rebuilds[k] = sim.neighbor_rebuilds();
+      listed[k] = sim.neighbor_pairs();
+    }
+  for (std::size_t k = 0; k < skins.size(); ++k) {
+    std::vector<double> v = rates[k];
+    std::sort(v.begin(), v.end());
+    std::printf(
+        "skin %.3g d: best %.3e, median %.3e particle-steps/s (%lld rebuilds, %lld listed "
+        "pairs)\n",
+        skins[k], v.back(), v[v.size() / 2], static_cast<long long>(rebuilds[k]),
+        static_cast<long long>(listed[k]));
+  }
+  return 0;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "--skin-scan") return skin_scan(argc, argv);
   const long steps = argc > 1 ? std::atol(argv[1]) : 20000;
   const int repeats = argc > 2 ? std::atoi(argv[2]) : 3;
   const Scene scene = paper_scene();
@@ -72,7 +129,9 @@ int main(int argc, char** argv) {
         "contacts of %lld listed pairs)%s\n",
         threads, best, repeats, steps, static_cast<long long>(rebuilds), contacts,
         static_cast<long long>(listed), threads == 1 ? "" : "");
-    if (threads == 2) std::printf("speed-up on 2 threads: %.2fx\n", best / rate1);
+    if (threads == 2)
+      std::printf("speed-up on 2 threads: %.2fx (core-to-core round trip now: %.0f ns)\n",
+                  best / rate1, granudrag::bench::core_round_trip_ns());
   }
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);

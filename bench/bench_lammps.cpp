@@ -27,8 +27,9 @@
 // granudrag with 1 and 2 OpenMP threads. The check that the two codes
 // simulate the same thing: the intruder displacement over the run.
 //
-//   bench_lammps [steps] [pairs] [workdir]
-//     defaults 5000 steps, 3 interleaved pairs per setting, /tmp/granudrag-lammps
+//   bench_lammps [steps] [pairs] [workdir] [lammps_skin]
+//     defaults 5000 steps, 3 interleaved pairs per setting, /tmp/granudrag-lammps,
+//     LAMMPS's neighbour skin equal to ours
 //   bench_lammps --ours-only [steps] [repeats] [off|on|both] [skin] [threads]
 //     granudrag alone on the same start state (bottom friction off and/or
 //     on; default skin, 1 thread), for profiling and for choosing the
@@ -47,6 +48,7 @@
 #include <string>
 #include <vector>
 
+#include "core_latency.h"
 #include "dem/dem.h"
 
 using namespace granudrag::dem;
@@ -102,7 +104,7 @@ void write_data(const std::string& path, const Scene& scene, const State& s) {
 // more than ours (m_eff > m/2). A faster, less general kernel, for fairness.
 void write_input(const std::string& path, const std::string& data, double dt, long steps,
                  double drag, bool bottom_friction, double mu_b, double g, std::size_t n,
-                 bool hooke_history = false) {
+                 double skin, bool hooke_history = false) {
   std::ofstream in(path);
   in.precision(17);
   in << "units lj\ndimension 2\natom_style sphere\natom_modify map array\nboundary p f p\n"
@@ -113,7 +115,7 @@ void write_input(const std::string& path, const std::string& data, double dt, lo
      << (hooke_history ? "pair_style gran/hooke/history 1.0 1.0 2.0 2.0 0.2 1\npair_coeff * *\n"
                        : "pair_style granular\npair_coeff * * hooke 1.0 1.0 tangential "
                          "linear_history 1.0 1.0 0.2 damping velocity\n")
-     << "neighbor 0.3 multi\nneigh_modify every 1 delay 0 check yes exclude type 3 3\n"
+     << "neighbor " << skin << " multi\nneigh_modify every 1 delay 0 check yes exclude type 3 3\n"
      << "timestep " << dt << "\n"
      << "fix integrate mobile nve/sphere disc\n"
      << "fix move_intruders intruders nve\n"
@@ -250,6 +252,9 @@ int main(int argc, char** argv) {
   const long steps = argc > 1 ? std::atol(argv[1]) : 5000;
   const int pairs = argc > 2 ? std::atoi(argv[2]) : 3;
   const std::string dir = argc > 3 ? argv[3] : "/tmp/granudrag-lammps";
+  // LAMMPS's neighbour skin: ours unless given (to check that its rate does
+  // not hinge on it).
+  const double lammps_skin = argc > 4 ? std::atof(argv[4]) : DynamicsParams{}.neighbor_skin;
   ::mkdir(dir.c_str(), 0755);
   if (std::system("command -v lmp > /dev/null") != 0) {
     std::fprintf(stderr, "lmp not found: install Debian's lammps (scripts/bench.sh does)\n");
@@ -263,6 +268,8 @@ int main(int argc, char** argv) {
   const std::size_t n = start.size();
   std::printf("paper scene: %zu particles, dt = %.6f t0, %ld steps per run, %d interleaved pairs\n",
               n, dt, steps, pairs);
+  std::printf("neighbour skin: %.3g d (granudrag), %.3g d (LAMMPS)\n", p.neighbor_skin,
+              lammps_skin);
   std::printf("%-18s %-8s %14s %14s %8s %12s %12s\n", "bottom friction", "workers",
               "granudrag p-s/s", "LAMMPS p-s/s", "ratio", "dx ours [d]", "dx LAMMPS [d]");
 
@@ -270,11 +277,14 @@ int main(int argc, char** argv) {
   double serial_ratio = 0.0, ours_rate[2] = {0, 0};
   for (bool friction : {false, true}) {
     write_input(dir + "/in.paper", "paper.data", dt, steps, p.drag_force, friction, p.mu_bottom,
-                p.gravity, n);
+                p.gravity, n, lammps_skin);
     DynamicsParams q = p;
     q.bottom_friction = friction ? BottomFriction::NaiveSign : BottomFriction::Off;
     for (int workers : {1, 2}) {
       q.threads = workers;
+      if (workers == 2)
+        std::printf("    core-to-core round trip now: %.0f ns\n",
+                    granudrag::bench::core_round_trip_ns());
       std::vector<double> ours, theirs, ratios;
       Timing last_ours, last_theirs;
       for (int k = 0; k < pairs; ++k) {
@@ -301,7 +311,7 @@ int main(int argc, char** argv) {
   // The classic kernel, serial, bottom friction off and on.
   for (bool friction : {false, true}) {
     write_input(dir + "/in.paper", "paper.data", dt, steps, p.drag_force, friction, p.mu_bottom,
-                p.gravity, n, true);
+                p.gravity, n, lammps_skin, true);
     DynamicsParams q = p;
     q.bottom_friction = friction ? BottomFriction::NaiveSign : BottomFriction::Off;
     q.threads = 1;

@@ -96,21 +96,32 @@ void build_half_list(const CellGrid& grid, const DiskArrays& d, double skin, Hal
   // The candidates of one row of cells: one run of the cell order, or two
   // where the three columns wrap around the periodic edge.
   const auto scan = [&](std::int32_t k0, std::int32_t k1, std::int32_t i, double xi, double yi,
-                        double ri, bool fi) {
+                        double ri, bool fi) __attribute__((always_inline)) {
     if (rows.size() < used + static_cast<std::size_t>(k1 - k0))
       rows.resize(2 * (used + static_cast<std::size_t>(k1 - k0)) + 64);
     std::int32_t* const buf = rows.data();
-    // Every candidate is written and kept by advancing the count: the three
-    // tests vary from candidate to candidate and would be mispredicted
-    // branches.
-    for (std::int32_t k = k0; k < k1; ++k) {
-      const std::int32_t j = sid[k];
-      const double dx = minimum_image(xi - sx[k], d.lx, half_lx);
-      const double dy = yi - sy[k];
-      const double cut = ri + sr[k] + skin;
-      const bool keep = (j > i) & !(fi & (sf[k] != 0)) & (dx * dx + dy * dy < cut * cut);
-      buf[used] = j;
-      used += keep;
+    // In chunks: first the distance test of every candidate (a loop of
+    // pure arithmetic, which the x86-64-v3 build vectorises), then each
+    // candidate written and kept by advancing the count, since the tests
+    // vary from candidate to candidate and would be mispredicted branches.
+    constexpr std::int32_t kChunk = 32;
+    alignas(32) std::int64_t near[kChunk];
+    for (std::int32_t k = k0; k < k1; k += kChunk) {
+      const std::int32_t m = std::min(kChunk, k1 - k);
+      const double* const cx = sx + k;
+      const double* const cy = sy + k;
+      const double* const cr = sr + k;
+      for (std::int32_t a = 0; a < m; ++a) {
+        const double dx = minimum_image(xi - cx[a], d.lx, half_lx);
+        const double dy = yi - cy[a];
+        const double cut = ri + cr[a] + skin;
+        near[a] = dx * dx + dy * dy < cut * cut ? 1 : 0;
+      }
+      for (std::int32_t a = 0; a < m; ++a) {
+        const std::int32_t j = sid[k + a];
+        buf[used] = j;
+        used += static_cast<std::size_t>(near[a] & (j > i) & !(fi & (sf[k + a] != 0)));
+      }
     }
   };
   for (std::int32_t i = i0; i < i1; ++i) {

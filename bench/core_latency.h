@@ -1,0 +1,38 @@
+// Core-to-core round trip: two threads pass one cache line back and forth.
+//
+// A two-thread DEM step moves the disks along its thread shares' common edge
+// and the barrier flags from one core to the other, so its speed-up over one
+// thread depends on how long one such transfer takes. On a virtual machine
+// that changes from minute to minute (the host moves the virtual CPUs
+// between core complexes), so the benchmarks print it beside every
+// two-thread number.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+
+namespace granudrag::bench {
+
+// Mean round trip in nanoseconds over `trips` exchanges.
+inline double core_round_trip_ns(long trips = 100000) {
+  alignas(64) std::atomic<long> flag{0};
+  std::thread other([&] {
+    for (long i = 0; i < trips; ++i) {
+      while (flag.load(std::memory_order_acquire) != 2 * i + 1) {
+      }
+      flag.store(2 * i + 2, std::memory_order_release);
+    }
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long i = 0; i < trips; ++i) {
+    flag.store(2 * i + 1, std::memory_order_release);
+    while (flag.load(std::memory_order_acquire) != 2 * i + 2) {
+    }
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  other.join();
+  return std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(trips);
+}
+
+}  // namespace granudrag::bench
