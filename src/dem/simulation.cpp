@@ -30,15 +30,21 @@
 // disk decelerates at exactly mu_b g. The explicit sign law is available
 // (BottomFriction::NaiveSign) for comparison; it jitters around v = 0.
 //
-// Parallel structure: one OpenMP team per chunk of steps, static ranges of
-// disk ids per thread, two barriers per step between the phases
-//   A kick + drift (+ displacement for the Verlet skin)          | barrier
-//   B neighbour rebuild when a disk may have moved half the skin
-//   C disk-disk pair forces (one per pair, into pair arrays; each thread an
-//     equal share of the pairs)
-//   D intruder-disk pair forces (one thread; ~100 pairs per intruder) | barrier
-//   E per-disk gather in ascending partner id, then the second half kick
+// Parallel structure: one OpenMP team per chunk of steps; each thread owns a
+// contiguous share of disk ids of equal work (compute_shares), which with
+// the packer's spatial numbering is a band of the box; two barriers per
+// step between the phases
+//   A kick + drift of the share (+ displacement for the Verlet skin) | barrier
+//   B neighbour rebuild when a disk may have moved half the skin (all
+//     threads; new shares)
+//   C disk-disk pair forces of the share's rows (one per pair, into pair
+//     arrays)
+//   D intruder contacts of the share's disks                          | barrier
+//   E per-disk gather in ascending partner id, then the second half kick;
+//     the last thread sums and moves the intruders
 // and none after E: the next A of a thread reads only the disks it kicked.
+// A thread thus reads another's data only across its band's edges: on two
+// cores a step's cost is set by how many cache lines cross between them.
 // No floating-point sum depends on the thread count.
 //
 // Speed: the three per-step loops (kick + drift, pair forces, kick) are free
