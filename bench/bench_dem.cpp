@@ -13,6 +13,10 @@
 //     turn, run by run (skin a, b, c, a, b, c, ...) so that the machine's
 //     changes of speed fall on all of them alike; best and median per skin.
 //     The skin changes no bit of a trajectory, only the work per step.
+//   bench_dem --list-build [builds] [skin]
+//     the time of one neighbour-list build (binning, then the half list with
+//     its transpose) of the packed paper scene on one thread, best of 5 runs
+//     of `builds` builds each.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -24,6 +28,7 @@
 
 #include "core_latency.h"
 #include "dem/dem.h"
+#include "dem/neighbor.h"
 
 using namespace granudrag::dem;
 
@@ -73,9 +78,51 @@ int skin_scan(int argc, char** argv) {
   return 0;
 }
 
+int list_build(int argc, char** argv) {
+  const int builds = argc > 2 ? std::atoi(argv[2]) : 1000;
+  const double skin = argc > 3 ? std::atof(argv[3]) : DynamicsParams{}.neighbor_skin;
+  const Scene scene = paper_scene();
+  PackParams pp;
+  pp.target_phi = 0.80;
+  const State st = pack(scene, pp, 2024).state;
+  std::vector<double> x, y, r;
+  std::vector<std::uint8_t> fixed;
+  double r_max = 0.0;
+  for (std::size_t i = 0; i < st.size(); ++i) {
+    if (st.kind[i] == static_cast<std::int32_t>(Kind::Intruder)) continue;
+    x.push_back(st.x[i]);
+    y.push_back(st.y[i]);
+    r.push_back(st.radius[i]);
+    fixed.push_back(st.kind[i] == static_cast<std::int32_t>(Kind::Wall) ? 1 : 0);
+    r_max = std::max(r_max, st.radius[i]);
+  }
+  const auto n = static_cast<std::int32_t>(x.size());
+  CellGrid grid;
+  grid.setup(scene.lx, -0.5 * scene.ly - r_max, 0.5 * scene.ly + r_max, 2.0 * r_max + skin);
+  const DiskArrays d{x.data(), y.data(), r.data(), fixed.data(), n, scene.lx};
+  HalfList list;
+  ListScratch scratch;
+  double best = 1e300;
+  for (int rep = 0; rep < 5; ++rep) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int b = 0; b < builds; ++b) {
+      grid.bin(x.data(), y.data(), n);
+      build_half_list(grid, d, skin, list, scratch);
+    }
+    best = std::min(
+        best,
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() /
+            builds);
+  }
+  std::printf("list build: %d disks, %zu pairs at skin %.3g d, %d x %d cells: %.1f us per build\n",
+              n, list.pairs(), skin, grid.nx(), grid.ny(), best);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "--list-build") return list_build(argc, argv);
   if (argc > 1 && std::string(argv[1]) == "--skin-scan") return skin_scan(argc, argv);
   const long steps = argc > 1 ? std::atol(argv[1]) : 20000;
   const int repeats = argc > 2 ? std::atoi(argv[2]) : 3;
