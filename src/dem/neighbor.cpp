@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace granudrag::dem {
 
@@ -111,7 +112,24 @@ void build_half_list(const CellGrid& grid, const DiskArrays& d, double skin, Hal
       const double* const cx = sx + k;
       const double* const cy = sy + k;
       const double* const cr = sr + k;
-      for (std::int32_t a = 0; a < m; ++a) {
+      std::int32_t a = 0;
+#if !defined(__AVX2__)
+      // The portable build does not vectorise this loop itself: two
+      // candidates per SSE2 instruction on Lane2 (the same arithmetic).
+      for (; a + 1 < m; a += 2) {
+        Lane2 px, py, pr;
+        std::memcpy(&px, cx + a, sizeof px);
+        std::memcpy(&py, cy + a, sizeof py);
+        std::memcpy(&pr, cr + a, sizeof pr);
+        const Lane2 dx = minimum_image(xi - px, d.lx, half_lx);
+        const Lane2 dy = yi - py;
+        const Lane2 cut = ri + pr + skin;
+        const Mask2 inside = dx * dx + dy * dy < cut * cut;
+        near[a] = inside[0] & 1;
+        near[a + 1] = inside[1] & 1;
+      }
+#endif
+      for (; a < m; ++a) {
         const double dx = minimum_image(xi - cx[a], d.lx, half_lx);
         const double dy = yi - cy[a];
         const double cut = ri + cr[a] + skin;
