@@ -13,6 +13,13 @@
 //   results are bit-identical for any thread count and for any rebuild
 //   schedule (pairs out of contact contribute +0.0, which changes no sum).
 // * Per-pair cutoffs r_i + r_j + skin keep small-small rows short.
+// * The build reads the candidates from copies of the positions in cell
+//   order, so a row of three cells is one contiguous run, tests their
+//   distances in chunks of pure arithmetic (vectorised) and keeps them by
+//   advancing a count rather than by branches that would mispredict; each
+//   thread builds the rows of its disks and the transpose is filled from
+//   per-thread counts (about 2.5x faster than a serial transpose after a
+//   branching scan on the paper scene, docs/performance.md).
 // * Memory is O(N): grid O(N + cells), list O(pairs) = O(N).
 //
 // build_half_list and transfer_springs are collective: call them from every
