@@ -55,38 +55,32 @@ void build_half_list(const CellGrid& grid, const DiskArrays& d, double skin, Hal
   const int nt = omp_get_num_threads();
   const int tid = omp_get_thread_num();
   const std::int32_t n = d.n;
-#pragma omp single
-  if (static_cast<int>(scratch.threads.size()) < nt) scratch.threads.resize(nt);
   const std::int32_t i0 = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * tid / nt);
   const std::int32_t i1 = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * (tid + 1) / nt);
-  ListScratch::PerThread& mine = scratch.threads[tid];
-  {
-    // Cell-ordered copies (each thread a static part; the loop's barrier
-    // ends it).
-    const std::int32_t m = grid.order_size();
+  // Cell-ordered copies of the positions, radii and wall flags, each thread
+  // a static part (the loop's barrier ends it).
+  const std::int32_t m = grid.order_size();
+  const std::int32_t* const sid = grid.order();  // disk ids in cell order
 #pragma omp single
-    {
-      scratch.x.resize(m);
-      scratch.y.resize(m);
-      scratch.radius.resize(m);
-      scratch.id.resize(m);
-      scratch.fixed.resize(m);
-    }
-    const std::int32_t* order = grid.order();
-#pragma omp for schedule(static)
-    for (std::int32_t k = 0; k < m; ++k) {
-      const std::int32_t j = order[k];
-      scratch.x[k] = d.x[j];
-      scratch.y[k] = d.y[j];
-      scratch.radius[k] = d.radius[j];
-      scratch.id[k] = j;
-      scratch.fixed[k] = d.fixed[j];
-    }
+  {
+    if (static_cast<int>(scratch.threads.size()) < nt) scratch.threads.resize(nt);
+    scratch.x.resize(m);
+    scratch.y.resize(m);
+    scratch.radius.resize(m);
+    scratch.fixed.resize(m);
   }
+#pragma omp for schedule(static)
+  for (std::int32_t k = 0; k < m; ++k) {
+    const std::int32_t j = sid[k];
+    scratch.x[k] = d.x[j];
+    scratch.y[k] = d.y[j];
+    scratch.radius[k] = d.radius[j];
+    scratch.fixed[k] = d.fixed[j];
+  }
+  ListScratch::PerThread& mine = scratch.threads[tid];
   const double* const sx = scratch.x.data();
   const double* const sy = scratch.y.data();
   const double* const sr = scratch.radius.data();
-  const std::int32_t* const sid = scratch.id.data();
   const std::uint8_t* const sf = scratch.fixed.data();
   std::vector<std::int32_t>& rows = mine.rows;
   mine.row_len.resize(static_cast<std::size_t>(i1 - i0));

@@ -96,10 +96,10 @@ struct ListScratch {
                                         // next free slot of in_pair for them
   };
   std::vector<PerThread> threads;
-  // Positions, radii and wall flags in the grid's cell order, so that the
-  // candidates of a row of three cells are read as one contiguous run.
+  // Positions, radii and wall flags in the grid's cell order (that of
+  // CellGrid::order()), so that the candidates of a row of three cells are
+  // read as one contiguous run.
   std::vector<double> x, y, radius;
-  std::vector<std::int32_t> id;
   std::vector<std::uint8_t> fixed;
 };
 
