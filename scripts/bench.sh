@@ -20,6 +20,10 @@ for b in "$build"/bench/bench_*; do
   if [ "$(basename "$b")" = bench_dem ]; then
     echo "== bench_dem with disk rotation (the paper configuration)"
     "$b" 20000 3 0.3 0.025 2 1
+    echo "== bench_dem, a fast-flowing bed (F_drag = 0.2: a list rebuild every ~15 steps)"
+    "$b" 2000 3 0.3 0.2 2 1
+    echo "== bench_dem --list-build (one neighbour-list build of the paper scene)"
+    "$b" --list-build
   fi
 done
 [ $found -eq 1 ] || echo "no benchmarks built"
