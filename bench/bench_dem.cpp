@@ -34,6 +34,13 @@ using namespace granudrag::dem;
 
 namespace {
 
+// The paper scene packed at phi = 0.80 with the benchmarks' seed.
+State packed_paper_state(const Scene& scene) {
+  PackParams pp;
+  pp.target_phi = 0.80;
+  return pack(scene, pp, 2024).state;
+}
+
 int skin_scan(int argc, char** argv) {
   const long steps = argc > 2 ? std::atol(argv[2]) : 3000;
   const int rounds = argc > 3 ? std::atoi(argv[3]) : 7;
@@ -44,9 +51,7 @@ int skin_scan(int argc, char** argv) {
   for (int a = 6; a < argc; ++a) skins.push_back(std::atof(argv[a]));
   if (skins.empty()) skins = {0.3, 0.2, 0.15, 0.1};
   const Scene scene = paper_scene();
-  PackParams pp;
-  pp.target_phi = 0.80;
-  Simulation warm(scene, p, pack(scene, pp, 2024).state);
+  Simulation warm(scene, p, packed_paper_state(scene));
   warm.run(20000);
   const State start = warm.state();
   std::printf("skin scan: F_drag = %.3g, rotation %s, %ld steps per run, %d rounds, 1 thread\n",
@@ -82,9 +87,7 @@ int list_build(int argc, char** argv) {
   const int builds = argc > 2 ? std::atoi(argv[2]) : 1000;
   const double skin = argc > 3 ? std::atof(argv[3]) : DynamicsParams{}.neighbor_skin;
   const Scene scene = paper_scene();
-  PackParams pp;
-  pp.target_phi = 0.80;
-  const State st = pack(scene, pp, 2024).state;
+  const State st = packed_paper_state(scene);
   std::vector<double> x, y, r;
   std::vector<std::uint8_t> fixed;
   double r_max = 0.0;
@@ -127,9 +130,6 @@ int main(int argc, char** argv) {
   const long steps = argc > 1 ? std::atol(argv[1]) : 20000;
   const int repeats = argc > 2 ? std::atoi(argv[2]) : 3;
   const Scene scene = paper_scene();
-  PackParams pp;
-  pp.target_phi = 0.80;
-  const PackResult packed = pack(scene, pp, 2024);
   // Warm the bed up: equilibrate, then drag for a while so contacts and
   // neighbour rebuilds look like a production run.
   DynamicsParams p;
@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
   std::printf("disk rotation: %s\n", p.rotation ? "on" : "off");
   State start;
   {
-    Simulation warm(scene, p, packed.state);
+    Simulation warm(scene, p, packed_paper_state(scene));
     warm.run(20000);
     start = warm.state();
     std::printf(
