@@ -285,15 +285,15 @@ std::int64_t kick_drift_loop(std::int32_t i0, std::int32_t i1, const double* __r
 
 // Phase E, second part, for mobile disks [i0, i1): the second half kick
 // from v(t+dt/2) with the gathered forces, the spin update, and the
-// watchdog (NaN anywhere in the disk; the wall lines are checked after the
-// drift). Returns 1 when the watchdog trips.
+// watchdog (a velocity or force not finite; the positions, and the wall
+// lines, were checked after this step's drift). Returns 1 when the watchdog
+// trips.
 template <BottomFriction kLaw, bool kExternal, bool kRot, class V>
 int kick_loop(std::int32_t i0, std::int32_t i1, const double* __restrict fx,
               const double* __restrict fy, const double* __restrict spin_sum,
               const double* __restrict ext_fx, const double* __restrict ext_fy,
               const double* __restrict inv_mass, const double* __restrict vhx,
               const double* __restrict vhy, double* __restrict vx, double* __restrict vy,
-              const double* __restrict x, const double* __restrict y,
               const double* __restrict radius, const double* __restrict omh,
               const double* __restrict inv_inertia, double* __restrict torque,
               double* __restrict omega, const double h, const double friction) {
@@ -311,7 +311,7 @@ int kick_loop(std::int32_t i0, std::int32_t i1, const double* __restrict fx,
       store(torque + i, tq);
       store(omega + i, load<V>(omh + i) + h * tq * load<V>(inv_inertia + i));
     }
-    const V check = load<V>(x + i) + load<V>(y + i) + nvx + nvy + sx + sy;
+    const V check = nvx + nvy + sx + sy;
     if constexpr (std::is_same_v<V, double>)
       bad |= !finite_bits(check);
     else
@@ -373,8 +373,10 @@ struct Simulation::Impl {
   std::vector<double> omega, omh, omp, torque, inv_inertia;  // rotation only
   std::vector<double> ext_fx, ext_fy;
   bool has_external = false;
-  std::vector<double> from_intruder_fx, from_intruder_fy,
-      from_intruder_ft;  // written by phase D, consumed by E
+  // Intruder contact forces and tangential forces on the disks, written by
+  // phase D and consumed (and zeroed) by E; nonzero only at candidates.
+  std::vector<double> from_intruder_fx, from_intruder_fy, from_intruder_ft;
+  std::vector<double> spin_sum;  // rotation: gathered tangential forces, phase E
 
   // Cold disk data.
   std::vector<double> mass;
@@ -525,6 +527,7 @@ Simulation::Impl::Impl(const Scene& s, const DynamicsParams& prm, const State& s
     for (std::int32_t i = 0; i < n; ++i)
       if (!fixed[i]) inv_inertia[i] = 2.0 / (mass[i] * radius[i] * radius[i]);
     from_intruder_ft.assign(un, 0.0);
+    spin_sum.assign(un, 0.0);
   }
   for (int k = 0; k < ni; ++k) {
     const std::size_t g = un + k;
@@ -952,9 +955,7 @@ void Simulation::Impl::gather_kick(std::int32_t i0, std::int32_t i1, ThreadSlot&
   const double* PFX = pfx.data();
   const double* PFY = pfy.data();
   const double* PFT = kRot ? pft.data() : nullptr;
-  double* spin_sum =
-      kRot ? from_intruder_ft.data() : nullptr;  // reused: holds the gathered tangential sum
-  const bool with_intruders = ni > 0;
+  double* ST = kRot ? spin_sum.data() : nullptr;
   // Gather: per disk, in ascending partner id (pairs where it is j, then
   // its own row), then the intruder contacts. Wall disks too (their forces
   // are reported).
@@ -971,16 +972,28 @@ void Simulation::Impl::gather_kick(std::int32_t i0, std::int32_t i1, ThreadSlot&
       sy += PFY[pp];
       if constexpr (kRot) st += PFT[pp];
     }
-    if (with_intruders) {
-      sx += from_intruder_fx[i];
-      sy += from_intruder_fy[i];
-      from_intruder_fx[i] = 0.0;
-      from_intruder_fy[i] = 0.0;
-      if constexpr (kRot) st += from_intruder_ft[i];
-    }
     fx[i] = sx;
     fy[i] = sy;
-    if constexpr (kRot) spin_sum[i] = st;
+    if constexpr (kRot) ST[i] = st;
+  }
+  // Then the intruder contacts, at the candidates only: elsewhere the sum
+  // they add is +0.0, and adding +0.0 changes no sum (a gathered sum starts
+  // at +0.0 and so is never -0.0). A disk listed by two intruders takes its
+  // total at the first and +0.0 at the second.
+  for (int k = 0; k < ni; ++k) {
+    const std::vector<std::int32_t>& cand = ic[k].cand;
+    for (auto it = std::lower_bound(cand.begin(), cand.end(), i0); it != cand.end() && *it < i1;
+         ++it) {
+      const std::int32_t j = *it;
+      fx[j] += from_intruder_fx[j];
+      fy[j] += from_intruder_fy[j];
+      from_intruder_fx[j] = 0.0;
+      from_intruder_fy[j] = 0.0;
+      if constexpr (kRot) {
+        ST[j] += from_intruder_ft[j];
+        from_intruder_ft[j] = 0.0;
+      }
+    }
   }
   // Kick the mobile disks among them.
   const std::int32_t i_end = std::min<std::int32_t>(i1, static_cast<std::int32_t>(n_mobile));
@@ -988,15 +1001,13 @@ void Simulation::Impl::gather_kick(std::int32_t i0, std::int32_t i1, ThreadSlot&
   dispatch_kick(p.bottom_friction, has_external, [&](auto law, auto ext) {
     const auto [a, b] = split_lanes(i0, i_end, [&](auto v, std::int32_t j0, std::int32_t j1) {
       return kick_loop<decltype(law)::value, decltype(ext)::value, kRot, decltype(v)>(
-          j0, j1, fx.data(), fy.data(), spin_sum, ext_fx.data(), ext_fy.data(), inv_mass.data(),
-          vhx.data(), vhy.data(), vx.data(), vy.data(), x.data(), y.data(), radius.data(),
-          kRot ? omh.data() : nullptr, kRot ? inv_inertia.data() : nullptr,
-          kRot ? torque.data() : nullptr, kRot ? omega.data() : nullptr, hdt, mu_g);
+          j0, j1, fx.data(), fy.data(), ST, ext_fx.data(), ext_fy.data(), inv_mass.data(),
+          vhx.data(), vhy.data(), vx.data(), vy.data(), radius.data(), kRot ? omh.data() : nullptr,
+          kRot ? inv_inertia.data() : nullptr, kRot ? torque.data() : nullptr,
+          kRot ? omega.data() : nullptr, hdt, mu_g);
     });
     bad = a | b;
   });
-  if constexpr (kRot)
-    for (std::int32_t i = i0; i < i1; ++i) spin_sum[i] = 0.0;
   slot.bad_flag = bad;
 }
 
