@@ -176,9 +176,23 @@ int main(int argc, char** argv) {
         "contacts of %lld listed pairs)%s\n",
         threads, best, repeats, steps, static_cast<long long>(rebuilds), contacts,
         static_cast<long long>(listed), threads == 1 ? "" : "");
-    if (threads == 2)
+    if (threads == 2) {
       std::printf("speed-up on 2 threads: %.2fx (core-to-core round trip now: %.0f ns)\n",
                   best / rate1, granudrag::bench::core_round_trip_ns());
+      DynamicsParams p1 = p;
+      p1.threads = 1;
+      const double capacity = granudrag::bench::two_core_capacity([&] {
+        Simulation sim(scene, p1, start);
+        const auto t0 = std::chrono::steady_clock::now();
+        sim.run(steps);
+        return particles * static_cast<double>(steps) /
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      });
+      std::printf(
+          "two-core capacity now: %.2fx (two independent 1-thread runs at once against one "
+          "alone: the ceiling of any 2-thread speed-up)\n",
+          capacity);
+    }
   }
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
