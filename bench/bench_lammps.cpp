@@ -282,9 +282,17 @@ int main(int argc, char** argv) {
     q.bottom_friction = friction ? BottomFriction::NaiveSign : BottomFriction::Off;
     for (int workers : {1, 2}) {
       q.threads = workers;
-      if (workers == 2)
-        std::printf("    core-to-core round trip now: %.0f ns\n",
-                    granudrag::bench::core_round_trip_ns());
+      if (workers == 2) {
+        DynamicsParams one = q;
+        one.threads = 1;
+        const double capacity = granudrag::bench::two_core_capacity([&] {
+          return double(n) * double(steps) / run_granudrag(scene, one, start, steps).seconds;
+        });
+        std::printf(
+            "    core-to-core round trip now: %.0f ns; two-core capacity now: %.2fx (the ceiling "
+            "of a 2-worker speed-up)\n",
+            granudrag::bench::core_round_trip_ns(), capacity);
+      }
       std::vector<double> ours, theirs, ratios;
       Timing last_ours, last_theirs;
       for (int k = 0; k < pairs; ++k) {
