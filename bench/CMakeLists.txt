@@ -6,7 +6,7 @@ add_executable(bench_accuracy bench_accuracy.cpp)
 target_link_libraries(bench_accuracy PRIVATE granudrag_pipeline granudrag_render)
 # granudrag against LAMMPS on the paper scene (docs/performance.md).
 add_executable(bench_lammps bench_lammps.cpp)
-target_link_libraries(bench_lammps PRIVATE granudrag_dem Threads::Threads)
+target_link_libraries(bench_lammps PRIVATE granudrag_dem granudrag_model Threads::Threads)
 # Cost per particle-step and memory per particle against N (docs/performance.md).
 add_executable(bench_scaling bench_scaling.cpp)
 target_link_libraries(bench_scaling PRIVATE granudrag_dem granudrag_model)

@@ -34,6 +34,13 @@
 //     granudrag alone on the same start state (bottom friction off and/or
 //     on; default skin, 1 thread), for profiling and for choosing the
 //     neighbour skin: no LAMMPS needed
+//   bench_lammps --scaling [max_N] [steps] [workdir]
+//     the cost per particle-step of both codes against N: the paper's set-up
+//     at N = 4k, 16k, 64k, 256k (box from the size model, as bench_scaling),
+//     500 warm-up steps, then `steps` (default 1000) steps in each code, one
+//     core, bottom friction off, runs interleaved (ours, LAMMPS, ours,
+//     LAMMPS; best of two each): shows whether a rise with N is the
+//     machine's memory or one code's
 #include <sys/stat.h>
 #include <sys/wait.h>
 
@@ -50,6 +57,7 @@
 
 #include "core_latency.h"
 #include "dem/dem.h"
+#include "model/system_size.h"
 
 using namespace granudrag::dem;
 
@@ -146,12 +154,13 @@ std::string run_command(const std::string& cmd) {
 }
 
 // LAMMPS: "Loop time of T on P procs for S steps" and the two thermo rows.
-Timing run_lammps(const std::string& dir, int ranks, double lx) {
+Timing run_lammps(const std::string& dir, int ranks, double lx,
+                  const std::string& input = "in.paper") {
   const std::string lmp = ranks == 1 ? "lmp"
                                      : "mpirun --allow-run-as-root --oversubscribe -np " +
                                            std::to_string(ranks) + " lmp";
   const std::string out =
-      run_command("cd " + dir + " && OMP_NUM_THREADS=1 " + lmp + " -log none -in in.paper");
+      run_command("cd " + dir + " && OMP_NUM_THREADS=1 " + lmp + " -log none -in " + input);
   Timing t;
   std::smatch m;
   if (!std::regex_search(out, m, std::regex(R"(Loop time of ([0-9.eE+-]+) on)"))) {
@@ -238,7 +247,58 @@ DynamicsParams benchmark_dynamics() {
 
 }  // namespace
 
+// The cost per particle-step of both codes against N (--scaling).
+int scaling(std::int64_t max_n, long steps, const std::string& dir) {
+  ::mkdir(dir.c_str(), 0755);
+  std::printf("%8s %8s %14s %14s %8s %14s %14s\n", "N", "steps", "ours p-s/s", "LAMMPS p-s/s",
+              "ratio", "ours ns/p-step", "LAMMPS ns/p-s");
+  for (std::int64_t n : {4000, 16000, 64000, 256000}) {
+    if (n > max_n) break;
+    granudrag::model::SystemSizeInput in;
+    in.N = n;
+    const granudrag::model::SystemSize size = granudrag::model::solve_system_size(in);
+    Scene scene;
+    scene.lx = size.Lx;
+    scene.ly = size.Ly;
+    scene.n_small = size.n_small;
+    scene.n_large = size.n_large;
+    PackParams pp;
+    pp.target_phi = 0.80;
+    pp.phi_tolerance = 2e-3;
+    DynamicsParams p = benchmark_dynamics();
+    p.bottom_friction = BottomFriction::Off;
+    State start;
+    {
+      Simulation warm(scene, p, pack(scene, pp, 2024).state);
+      warm.run(500);
+      start = warm.state();
+    }
+    const double dt = default_time_step(scene, p.contact);
+    write_data(dir + "/scaling.data", scene, start);
+    write_input(dir + "/in.scaling", "scaling.data", dt, steps, p.drag_force, false, p.mu_bottom,
+                p.gravity, start.size(), p.neighbor_skin);
+    double ours = 0.0, theirs = 0.0;
+    const double work = double(start.size()) * double(steps);
+    for (int k = 0; k < 2; ++k) {
+      ours = std::max(ours, work / run_granudrag(scene, p, start, steps).seconds);
+      theirs = std::max(theirs, work / run_lammps(dir, 1, scene.lx, "in.scaling").seconds);
+    }
+    std::printf("%8zu %8ld %14.4g %14.4g %8.2f %14.1f %14.1f\n", start.size(), steps, ours, theirs,
+                ours / theirs, 1e9 / ours, 1e9 / theirs);
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "--scaling") {
+    if (std::system("command -v lmp > /dev/null") != 0) {
+      std::fprintf(stderr, "lmp not found: install Debian's lammps (scripts/bench.sh does)\n");
+      return 1;
+    }
+    return scaling(argc > 2 ? std::atoll(argv[2]) : 256000, argc > 3 ? std::atol(argv[3]) : 1000,
+                   argc > 4 ? argv[4] : "/tmp/granudrag-lammps");
+  }
   if (argc > 1 && std::string(argv[1]) == "--ours-only") {
     const Scene scene = paper_scene();
     const DynamicsParams p = benchmark_dynamics();
