@@ -13,15 +13,25 @@
 // each than one alone.
 #pragma once
 
+#include <sched.h>
+
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <limits>
 #include <thread>
 
 namespace granudrag::bench {
 
-// Mean round trip in nanoseconds over `trips` exchanges.
+// Mean round trip in nanoseconds over `trips` exchanges; NaN when the
+// calling thread may run on one CPU only (e.g. pinned by OMP_PROC_BIND): the
+// second thread inherits that mask, and two spinning threads on one CPU
+// would hand the line over once per time slice.
 inline double core_round_trip_ns(long trips = 100000) {
+  cpu_set_t mask;
+  CPU_ZERO(&mask);
+  if (sched_getaffinity(0, sizeof mask, &mask) != 0 || CPU_COUNT(&mask) < 2)
+    return std::numeric_limits<double>::quiet_NaN();
   alignas(64) std::atomic<long> flag{0};
   std::thread other([&] {
     for (long i = 0; i < trips; ++i) {

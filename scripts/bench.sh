@@ -25,5 +25,9 @@ for b in "$build"/bench/bench_*; do
     echo "== bench_dem --list-build (one neighbour-list build of the paper scene)"
     "$b" --list-build
   fi
+  if [ "$(basename "$b")" = bench_lammps ]; then
+    echo "== bench_lammps --scaling (cost per particle-step of both codes, N = 4k to 256k)"
+    "$b" --scaling || true
+  fi
 done
 [ $found -eq 1 ] || echo "no benchmarks built"
