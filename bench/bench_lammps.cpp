@@ -57,7 +57,7 @@
 
 #include "core_latency.h"
 #include "dem/dem.h"
-#include "model/system_size.h"
+#include "size_scene.h"
 
 using namespace granudrag::dem;
 
@@ -247,6 +247,13 @@ DynamicsParams benchmark_dynamics() {
 
 }  // namespace
 
+// Whether LAMMPS's `lmp` is on the PATH; says how to get it when not.
+bool lmp_found() {
+  if (std::system("command -v lmp > /dev/null") == 0) return true;
+  std::fprintf(stderr, "lmp not found: install Debian's lammps (scripts/bench.sh does)\n");
+  return false;
+}
+
 // The cost per particle-step of both codes against N (--scaling).
 int scaling(std::int64_t max_n, long steps, const std::string& dir) {
   ::mkdir(dir.c_str(), 0755);
@@ -254,17 +261,8 @@ int scaling(std::int64_t max_n, long steps, const std::string& dir) {
               "ratio", "ours ns/p-step", "LAMMPS ns/p-s");
   for (std::int64_t n : {4000, 16000, 64000, 256000}) {
     if (n > max_n) break;
-    granudrag::model::SystemSizeInput in;
-    in.N = n;
-    const granudrag::model::SystemSize size = granudrag::model::solve_system_size(in);
-    Scene scene;
-    scene.lx = size.Lx;
-    scene.ly = size.Ly;
-    scene.n_small = size.n_small;
-    scene.n_large = size.n_large;
-    PackParams pp;
-    pp.target_phi = 0.80;
-    pp.phi_tolerance = 2e-3;
+    const Scene scene = granudrag::bench::size_model_scene(n);
+    const PackParams pp = granudrag::bench::size_model_packing();
     DynamicsParams p = benchmark_dynamics();
     p.bottom_friction = BottomFriction::Off;
     State start;
@@ -292,10 +290,7 @@ int scaling(std::int64_t max_n, long steps, const std::string& dir) {
 
 int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "--scaling") {
-    if (std::system("command -v lmp > /dev/null") != 0) {
-      std::fprintf(stderr, "lmp not found: install Debian's lammps (scripts/bench.sh does)\n");
-      return 1;
-    }
+    if (!lmp_found()) return 1;
     return scaling(argc > 2 ? std::atoll(argv[2]) : 256000, argc > 3 ? std::atol(argv[3]) : 1000,
                    argc > 4 ? argv[4] : "/tmp/granudrag-lammps");
   }
@@ -316,10 +311,7 @@ int main(int argc, char** argv) {
   // not hinge on it).
   const double lammps_skin = argc > 4 ? std::atof(argv[4]) : DynamicsParams{}.neighbor_skin;
   ::mkdir(dir.c_str(), 0755);
-  if (std::system("command -v lmp > /dev/null") != 0) {
-    std::fprintf(stderr, "lmp not found: install Debian's lammps (scripts/bench.sh does)\n");
-    return 1;
-  }
+  if (!lmp_found()) return 1;
 
   const Scene scene = paper_scene();
   const DynamicsParams p = benchmark_dynamics();

@@ -23,7 +23,7 @@
 #include <cstdlib>
 
 #include "dem/dem.h"
-#include "model/system_size.h"
+#include "size_scene.h"
 
 using namespace granudrag;
 
@@ -49,19 +49,10 @@ int main(int argc, char** argv) {
               "pack [s]", "steps", "best run [s]", "p-steps/s", "B/particle");
   for (std::int64_t n : {1000, 4000, 16000, 64000, 256000}) {
     if (n > max_n) break;
-    model::SystemSizeInput in;
-    in.N = n;
-    const model::SystemSize size = model::solve_system_size(in);
-    dem::Scene scene;
-    scene.lx = size.Lx;
-    scene.ly = size.Ly;
-    scene.n_small = size.n_small;
-    scene.n_large = size.n_large;
+    const dem::Scene scene = bench::size_model_scene(n);
     const double rss0 = peak_rss_mib();
 
-    dem::PackParams pp;
-    pp.target_phi = 0.80;
-    pp.phi_tolerance = 2e-3;  // integer counts in a small box
+    const dem::PackParams pp = bench::size_model_packing();
     const auto tp = std::chrono::steady_clock::now();
     const dem::PackResult packed = dem::pack(scene, pp, 2024);
     const double pack_s = seconds_since(tp);
