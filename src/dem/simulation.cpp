@@ -242,6 +242,12 @@ std::int64_t kick_drift_loop(std::int32_t i0, std::int32_t i1, const double* __r
                              const double wall_y, int& bad_out) {
   std::int64_t maxbits = 0;
   int bad = 0;
+  // Lane2: the largest d^2 and the bad lanes kept in registers. maxpd
+  // returns its second operand when the first is NaN, so a NaN never
+  // becomes the maximum, as in nonnegative_order_bits; for non-negative
+  // numbers the larger value is the one with the larger bits.
+  [[maybe_unused]] V lane_max{};
+  [[maybe_unused]] decltype(V{} > V{}) lane_bad{};
   // Each iteration touches only element i of each array: no dependence
   // between iterations (the restrict qualifiers do not survive inlining, and
   // without this the compiler gives up at its limit of run-time alias checks).
@@ -272,12 +278,17 @@ std::int64_t kick_drift_loop(std::int32_t i0, std::int32_t i1, const double* __r
       bad |= !finite_bits(check);
       bad |= walls & (std::fabs(yn) > wall_y);
     } else {
-      const std::int64_t b0 = nonnegative_order_bits(d2[0]), b1 = nonnegative_order_bits(d2[1]);
-      maxbits = b0 > maxbits ? b0 : maxbits;
-      maxbits = b1 > maxbits ? b1 : maxbits;
-      bad |= !finite_bits(check[0]) | !finite_bits(check[1]);
-      bad |= walls & ((std::fabs(yn[0]) > wall_y) | (std::fabs(yn[1]) > wall_y));
+      lane_max = reinterpret_cast<V>(
+          _mm_max_pd(reinterpret_cast<__m128d>(d2), reinterpret_cast<__m128d>(lane_max)));
+      lane_bad |= (check - check) != 0.0;  // NaN for an infinite or NaN check
+      if (walls) lane_bad |= lane_fabs(yn) > wall_y;
     }
+  }
+  if constexpr (!std::is_same_v<V, double>) {
+    const std::int64_t b0 = nonnegative_order_bits(lane_max[0]),
+                       b1 = nonnegative_order_bits(lane_max[1]);
+    maxbits = b0 > b1 ? b0 : b1;
+    bad |= any_lane(lane_bad);
   }
   bad_out |= bad;
   return maxbits;
@@ -298,6 +309,7 @@ int kick_loop(std::int32_t i0, std::int32_t i1, const double* __restrict fx,
               const double* __restrict inv_inertia, double* __restrict torque,
               double* __restrict omega, const double h, const double friction) {
   int bad = 0;
+  [[maybe_unused]] decltype(V{} > V{}) lane_bad{};  // Lane2: the lanes that tripped
   for (std::int32_t i = i0; i < i1; i += kLanes<V>) {
     const V sx = load<V>(fx + i), sy = load<V>(fy + i);
     V ax, ay;
@@ -315,8 +327,9 @@ int kick_loop(std::int32_t i0, std::int32_t i1, const double* __restrict fx,
     if constexpr (std::is_same_v<V, double>)
       bad |= !finite_bits(check);
     else
-      bad |= !finite_bits(check[0]) | !finite_bits(check[1]);
+      lane_bad |= (check - check) != 0.0;  // NaN for an infinite or NaN check
   }
+  if constexpr (!std::is_same_v<V, double>) bad |= any_lane(lane_bad);
   return bad;
 }
 
