@@ -60,6 +60,25 @@ using Mask2 = std::int64_t __attribute__((vector_size(16)));  // lanes all ones 
                                  (reinterpret_cast<Mask2>(sgn) & sign));
 }
 
+// max(v, m) in each lane, and m where v is NaN, so that a running maximum
+// never becomes NaN (maxpd's rule); for numbers >= +0 (not -0, which
+// maxpd does not order against +0) this is the larger bit pattern, the
+// maximum the scalar code takes on the bits.
+[[gnu::always_inline]] inline Lane2 lane_max_of_numbers(Lane2 v, Lane2 m) {
+#if defined(__SSE2__)
+  return reinterpret_cast<Lane2>(
+      _mm_max_pd(reinterpret_cast<__m128d>(v), reinterpret_cast<__m128d>(m)));
+#else
+  return select(v > m, v, m);
+#endif
+}
+
+// The lanes whose value is infinite or NaN (v - v is +0 for every finite v
+// and NaN otherwise): the scalar code's test on the exponent bits.
+[[gnu::always_inline]] inline Mask2 lane_not_finite(Lane2 v) {
+  return (v - v) != 0.0;
+}
+
 // True when any lane of the mask is set.
 [[gnu::always_inline]] inline bool any_lane(bool c) {
   return c;

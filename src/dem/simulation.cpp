@@ -242,10 +242,9 @@ std::int64_t kick_drift_loop(std::int32_t i0, std::int32_t i1, const double* __r
                              const double wall_y, int& bad_out) {
   std::int64_t maxbits = 0;
   int bad = 0;
-  // Lane2: the largest d^2 and the bad lanes kept in registers. maxpd
-  // returns its second operand when the first is NaN, so a NaN never
-  // becomes the maximum, as in nonnegative_order_bits; for non-negative
-  // numbers the larger value is the one with the larger bits.
+  // Lane2: the largest d^2 and the bad lanes kept in registers, read once
+  // after the loop (lane_max_of_numbers keeps a NaN out of the maximum, as
+  // nonnegative_order_bits does).
   [[maybe_unused]] V lane_max{};
   [[maybe_unused]] decltype(V{} > V{}) lane_bad{};
   // Each iteration touches only element i of each array: no dependence
@@ -278,9 +277,8 @@ std::int64_t kick_drift_loop(std::int32_t i0, std::int32_t i1, const double* __r
       bad |= !finite_bits(check);
       bad |= walls & (std::fabs(yn) > wall_y);
     } else {
-      lane_max = reinterpret_cast<V>(
-          _mm_max_pd(reinterpret_cast<__m128d>(d2), reinterpret_cast<__m128d>(lane_max)));
-      lane_bad |= (check - check) != 0.0;  // NaN for an infinite or NaN check
+      lane_max = lane_max_of_numbers(d2, lane_max);
+      lane_bad |= lane_not_finite(check);
       if (walls) lane_bad |= lane_fabs(yn) > wall_y;
     }
   }
@@ -327,7 +325,7 @@ int kick_loop(std::int32_t i0, std::int32_t i1, const double* __restrict fx,
     if constexpr (std::is_same_v<V, double>)
       bad |= !finite_bits(check);
     else
-      lane_bad |= (check - check) != 0.0;  // NaN for an infinite or NaN check
+      lane_bad |= lane_not_finite(check);
   }
   if constexpr (!std::is_same_v<V, double>) bad |= any_lane(lane_bad);
   return bad;

@@ -5,6 +5,7 @@
 // slide, separate and pull.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -59,6 +60,16 @@ TEST(Lanes, HelpersGiveTheScalarBitsInEveryLane) {
       EXPECT_EQ(bits(sel[0]), bits(select(a < b, a, b)));
       EXPECT_EQ(bits(sel[1]), bits(select(b < a, b, a)));
       EXPECT_EQ(any_lane(lt), (a < b) || (b < a));
+      const Mask2 nf = lane_not_finite(va);
+      EXPECT_EQ(nf[0] != 0, !std::isfinite(a)) << a;
+      EXPECT_EQ(nf[1] != 0, !std::isfinite(b)) << b;
+      if (!std::signbit(a) && !std::signbit(b)) {
+        // The running maximum of numbers >= +0 (a squared distance, never
+        // -0): the larger bits.
+        const Lane2 mx = lane_max_of_numbers(va, vb);
+        EXPECT_EQ(bits(mx[0]), std::max(bits(a), bits(b))) << a << " " << b;
+        EXPECT_EQ(bits(mx[1]), std::max(bits(a), bits(b))) << a << " " << b;
+      }
       const Lane2 m = minimum_image(va, 10.0, 5.0);
       EXPECT_EQ(bits(m[0]), bits(minimum_image(a, 10.0, 5.0)));
       EXPECT_EQ(bits(m[1]), bits(minimum_image(b, 10.0, 5.0)));
@@ -68,6 +79,12 @@ TEST(Lanes, HelpersGiveTheScalarBitsInEveryLane) {
   const Lane2 n = lane_fabs(Lane2{-nan, 1.0});
   EXPECT_TRUE(std::isnan(n[0]));
   EXPECT_FALSE(std::signbit(n[0]));
+  // A NaN never enters the running maximum, and is not finite.
+  const Lane2 kept = lane_max_of_numbers(Lane2{nan, 2.0}, Lane2{3.0, 1.0});
+  EXPECT_EQ(kept[0], 3.0);
+  EXPECT_EQ(kept[1], 2.0);
+  EXPECT_NE(lane_not_finite(Lane2{nan, 1.0})[0], 0);
+  EXPECT_EQ(lane_not_finite(Lane2{nan, 1.0})[1], 0);
 }
 
 // The law on two contacts at once against one at a time, over a grid of
