@@ -119,6 +119,24 @@ int list_build(int argc, char** argv) {
   }
   std::printf("list build: %d disks, %zu pairs at skin %.3g d, %d x %d cells: %.1f us per build\n",
               n, list.pairs(), skin, grid.nx(), grid.ny(), best);
+  // The contact list drawn from it, springs carried.
+  const double contact_skin = 0.2 * skin;  // the default of DynamicsParams
+  const std::vector<double> list_xi(list.pairs(), 0.0);
+  HalfList contacts;
+  std::vector<double> contact_xi;
+  std::vector<std::int32_t> from_list;
+  double best_draw = 1e300;
+  for (int rep = 0; rep < 5; ++rep) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int b = 0; b < builds; ++b)
+      filter_half_list(list, list_xi, d, contact_skin, contacts, contact_xi, from_list, scratch);
+    best_draw = std::min(
+        best_draw,
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() /
+            builds);
+  }
+  std::printf("contact list drawn from it: %zu pairs at skin %.3g d: %.1f us per draw\n",
+              contacts.pairs(), contact_skin, best_draw);
   return 0;
 }
 

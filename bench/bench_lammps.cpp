@@ -69,6 +69,7 @@ struct Timing {
   double seconds = 0.0;       // time-stepping loop only
   double displacement = 0.0;  // mean intruder x displacement over the run, d
   long long rebuilds = 0;     // neighbour-list rebuilds (ours)
+  long long draws = 0;        // contact-list draws (ours)
 };
 
 double median(std::vector<double> v) {
@@ -205,6 +206,7 @@ Timing run_granudrag(const Scene& scene, const DynamicsParams& p, const State& s
   t.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   t.displacement = 0.5 * (sim.intruder_x(0) + sim.intruder_x(1)) - x0;
   t.rebuilds = sim.neighbor_rebuilds();
+  t.draws = sim.contact_list_draws();
   return t;
 }
 
@@ -220,8 +222,10 @@ int ours_only(const Scene& scene, const DynamicsParams& p, const State& start, l
       t = run_granudrag(scene, q, start, steps);
       best = std::max(best, double(start.size()) * double(steps) / t.seconds);
     }
-    std::printf("%-18s best of %d: %.4g particle-steps/s, dx %.4f d, %lld list rebuilds\n",
-                friction ? "on (sign law)" : "off", repeats, best, t.displacement, t.rebuilds);
+    std::printf(
+        "%-18s best of %d: %.4g particle-steps/s, dx %.4f d, %lld list rebuilds, %lld contact "
+        "list draws\n",
+        friction ? "on (sign law)" : "off", repeats, best, t.displacement, t.rebuilds, t.draws);
   }
   return 0;
 }

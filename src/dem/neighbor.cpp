@@ -5,8 +5,25 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <numeric>
+#include <utility>
 
 namespace granudrag::dem {
+
+namespace {
+
+// Static range of rows of the calling thread: the same split in
+// build_half_list, filter_half_list and assemble_half_list.
+std::pair<std::int32_t, std::int32_t> thread_rows(std::int32_t n) {
+  const int nt = omp_get_num_threads();
+  const int tid = omp_get_thread_num();
+  return {static_cast<std::int32_t>(static_cast<std::int64_t>(n) * tid / nt),
+          static_cast<std::int32_t>(static_cast<std::int64_t>(n) * (tid + 1) / nt)};
+}
+
+void assemble_half_list(HalfList& out, ListScratch& scratch, std::int32_t n);
+
+}  // namespace
 
 void CellGrid::setup(double lx, double y_lo, double y_hi, double min_cell) {
   lx_ = lx;
@@ -55,8 +72,7 @@ void build_half_list(const CellGrid& grid, const DiskArrays& d, double skin, Hal
   const int nt = omp_get_num_threads();
   const int tid = omp_get_thread_num();
   const std::int32_t n = d.n;
-  const std::int32_t i0 = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * tid / nt);
-  const std::int32_t i1 = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * (tid + 1) / nt);
+  const auto [i0, i1] = thread_rows(n);
   // Cell-ordered copies of the positions, radii and wall flags, each thread
   // a static part (the loop's barrier ends it).
   const std::int32_t m = grid.order_size();
@@ -168,6 +184,20 @@ void build_half_list(const CellGrid& grid, const DiskArrays& d, double skin, Hal
     mine.row_len[i - i0] = static_cast<std::int32_t>(used - row_begin);
     for (std::size_t a = row_begin; a < used; ++a) ++mine.in_next[buf[a]];
   }
+  assemble_half_list(out, scratch, n);
+}
+
+// The list from each thread's rows (scratch.threads[t].rows, row_len, and
+// in_next holding the counts per partner), threads in order. Collective;
+// ends in a barrier.
+namespace {
+void assemble_half_list(HalfList& out, ListScratch& scratch, std::int32_t n) {
+  const int nt = omp_get_num_threads();
+  const auto [i0, i1] = thread_rows(n);
+  ListScratch::PerThread& mine = scratch.threads[omp_get_thread_num()];
+  const std::vector<std::int32_t>& rows = mine.rows;
+  const std::size_t used = static_cast<std::size_t>(
+      std::accumulate(mine.row_len.begin(), mine.row_len.begin() + (i1 - i0), std::int64_t{0}));
 #pragma omp barrier
 #pragma omp single
   {
@@ -206,6 +236,118 @@ void build_half_list(const CellGrid& grid, const DiskArrays& d, double skin, Hal
       out.owner[q] = i;
       out.in_pair[mine.in_next[rows[q - p0]]++] = q;
     }
+#pragma omp barrier
+}
+}  // namespace
+
+// In three passes over each thread's static range, none serial: the
+// distance test of its rows' pairs (arithmetic only, vectorised in the
+// x86-64-v3 build); their rows, owners, springs and source slots at the
+// offset of the pairs kept by the threads before; then the transpose of its
+// partners, read from the source's transpose (ascending owner already) by
+// the slot map. A barrier between passes; the arrays do not depend on the
+// number of threads.
+void filter_half_list(const HalfList& source, const std::vector<double>& source_xi,
+                      const DiskArrays& d, double skin, HalfList& out, std::vector<double>& out_xi,
+                      std::vector<std::int32_t>& from_source, ListScratch& scratch) {
+  const int nt = omp_get_num_threads();
+  const int tid = omp_get_thread_num();
+  const std::int32_t n = d.n;
+  const auto [i0, i1] = thread_rows(n);
+#pragma omp single
+  {
+    if (static_cast<int>(scratch.threads.size()) < nt) scratch.threads.resize(nt);
+    scratch.to_out.resize(source.pairs());
+    out.row_start.resize(static_cast<std::size_t>(n) + 1);
+    out.in_start.resize(static_cast<std::size_t>(n) + 1);
+  }
+  ListScratch::PerThread& mine = scratch.threads[tid];
+  const std::int32_t s0 = source.row_start[i0], s1 = source.row_start[i1];
+  if (mine.near.size() < static_cast<std::size_t>(s1 - s0))
+    mine.near.resize(static_cast<std::size_t>(s1 - s0));
+  mine.row_at.resize(static_cast<std::size_t>(i1 - i0));
+  {
+    const std::int32_t* __restrict const own = source.owner.data();
+    const std::int32_t* __restrict const nbr = source.nbr.data();
+    const double* __restrict const x = d.x;
+    const double* __restrict const y = d.y;
+    const double* __restrict const r = d.radius;
+    std::int32_t* __restrict const near = mine.near.data() - s0;
+    const double lx = d.lx, half_lx = 0.5 * d.lx;
+    for (std::int32_t q = s0; q < s1; ++q) {
+      const std::int32_t i = own[q], j = nbr[q];
+      const double dx = minimum_image(x[i] - x[j], lx, half_lx);
+      const double dy = y[i] - y[j];
+      const double cut = r[i] + r[j] + skin;
+      near[q] = dx * dx + dy * dy < cut * cut ? 1 : 0;
+    }
+    std::int64_t kept = 0;
+    for (std::int32_t i = i0; i < i1; ++i) {
+      mine.row_at[i - i0] = static_cast<std::int32_t>(kept);
+      for (std::int32_t q = source.row_start[i]; q < source.row_start[i + 1]; ++q) kept += near[q];
+    }
+    mine.kept = kept;
+  }
+#pragma omp barrier
+  std::int64_t offset = 0, total = 0;
+  for (int t = 0; t < nt; ++t) {
+    if (t < tid) offset += scratch.threads[t].kept;
+    total += scratch.threads[t].kept;
+  }
+#pragma omp single
+  {
+    const auto np = static_cast<std::size_t>(total);
+    out.nbr.resize(np);
+    out.owner.resize(np);
+    out.in_pair.resize(np);
+    from_source.resize(np);
+    out_xi.resize(np);
+    out.row_start[n] = static_cast<std::int32_t>(total);
+  }
+  {
+    const std::int32_t* const near = mine.near.data() - s0;
+    std::int32_t* const to_out = scratch.to_out.data();
+    for (std::int32_t i = i0; i < i1; ++i)
+      out.row_start[i] = static_cast<std::int32_t>(offset + mine.row_at[i - i0]);
+    auto p = static_cast<std::int32_t>(offset);
+    for (std::int32_t q = s0; q < s1; ++q) {
+      if (near[q]) {
+        out.nbr[p] = source.nbr[q];
+        out.owner[p] = source.owner[q];
+        from_source[p] = q;
+        out_xi[p] = source_xi[q];
+        to_out[q] = p++;
+      } else {
+        to_out[q] = -1;
+      }
+    }
+  }
+#pragma omp barrier
+  // The transpose, for partners j of the same static range.
+  {
+    const std::int32_t* const to_out = scratch.to_out.data();
+    std::int64_t kept_in = 0;
+    for (std::int32_t j = i0; j < i1; ++j) {
+      mine.row_at[j - i0] = static_cast<std::int32_t>(kept_in);
+      for (std::int32_t k = source.in_start[j]; k < source.in_start[j + 1]; ++k)
+        kept_in += to_out[source.in_pair[k]] >= 0 ? 1 : 0;
+    }
+    mine.kept_in = kept_in;
+  }
+#pragma omp barrier
+  {
+    std::int64_t in_offset = 0;
+    for (int t = 0; t < tid; ++t) in_offset += scratch.threads[t].kept_in;
+    const std::int32_t* const to_out = scratch.to_out.data();
+    for (std::int32_t j = i0; j < i1; ++j)
+      out.in_start[j] = static_cast<std::int32_t>(in_offset + mine.row_at[j - i0]);
+    if (i1 == n) out.in_start[n] = static_cast<std::int32_t>(total);
+    auto at = static_cast<std::int32_t>(in_offset);
+    for (std::int32_t k = source.in_start[i0]; k < source.in_start[i1]; ++k) {
+      const std::int32_t p = to_out[source.in_pair[k]];
+      if (p >= 0) out.in_pair[at++] = p;
+    }
+  }
 #pragma omp barrier
 }
 

@@ -22,8 +22,20 @@
 //   branching scan on the paper scene, docs/performance.md).
 // * Memory is O(N): grid O(N + cells), list O(pairs) = O(N).
 //
-// build_half_list and transfer_springs are collective: call them from every
-// thread of an OpenMP team (or outside any parallel region).
+// * Two levels. The list built from the grid (the candidate list, skin
+//   0.3 d by default) is rebuilt rarely; the pair loop runs over a contact
+//   list drawn from it by a distance test with a much smaller skin
+//   (filter_half_list), redrawn whenever a disk may have moved half that
+//   skin. In the paper's dense bed 42% of the candidate pairs are open at
+//   any time, but only 20% of the pairs within 0.06 d of contact: the
+//   pair loop and the gather see a fifth fewer pairs, and a redraw costs a
+//   pass over the candidates with six operands per pair, a fraction of a
+//   build. Results do not change: a pair left out of the contact list
+//   stays open until the next redraw and contributes +0.0.
+//
+// build_half_list, filter_half_list and transfer_springs are collective:
+// call them from every thread of an OpenMP team (or outside any parallel
+// region).
 #pragma once
 
 #include <cstdint>
@@ -94,8 +106,14 @@ struct ListScratch {
     std::vector<std::int32_t> row_len;  // length of each of its rows
     std::vector<std::int32_t> in_next;  // per disk j: its pairs from these rows, then the
                                         // next free slot of in_pair for them
+    // filter_half_list: the distance test of each source pair of these
+    // rows (1 to keep), the start of each row among the kept pairs, and
+    // the number of pairs kept (of these rows, then of these partners).
+    std::vector<std::int32_t> near, row_at;
+    std::int64_t kept = 0, kept_in = 0;
   };
   std::vector<PerThread> threads;
+  std::vector<std::int32_t> to_out;  // filter_half_list: slot of each source pair, or -1
   // Positions, radii and wall flags in the grid's cell order (that of
   // CellGrid::order()), so that the candidates of a row of three cells are
   // read as one contiguous run.
@@ -111,6 +129,16 @@ struct ListScratch {
 // is ascending owner id, so the list is the same for any thread count.
 void build_half_list(const CellGrid& grid, const DiskArrays& d, double skin, HalfList& out,
                      ListScratch& scratch);
+
+// The pairs of `source` (a list built with a skin at least `skin`) with
+// |r_i - r_j| < r_i + r_j + skin now, in the same order, with owners and
+// the transpose; from_source[p] is the slot in `source` of pair p and
+// out_xi[p] = source_xi[from_source[p]]. The same arrays for any number of
+// threads (static ranges of rows, assembled in thread order as in
+// build_half_list).
+void filter_half_list(const HalfList& source, const std::vector<double>& source_xi,
+                      const DiskArrays& d, double skin, HalfList& out, std::vector<double>& out_xi,
+                      std::vector<std::int32_t>& from_source, ListScratch& scratch);
 
 // Copies the tangential springs of pairs present in both lists (rows sorted).
 void transfer_springs(const HalfList& old_list, const std::vector<double>& old_xi,

@@ -80,6 +80,9 @@ struct DynamicsParams {
   double drag_force = 0.0;     // F_drag on each intruder along +x, k_n d
   double dt = 0.0;             // time step, t0; 0 selects automatic_time_step()
   double neighbor_skin = 0.3;  // Verlet skin of the disk-disk neighbour list, d
+  double contact_skin = 0.0;   // skin of the contact list the pair loop runs over, drawn from
+                               // the neighbour list; 0 < contact_skin <= neighbor_skin, or 0
+                               // for neighbor_skin / 5; never changes results, d
   double intruder_skin = 1.0;  // Verlet skin of the intruder candidate lists, d
   double max_overlap_fraction =
       0.25;         // watchdog: overlap / smaller diameter of the pair above this stops the run, 1

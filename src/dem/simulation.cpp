@@ -400,11 +400,16 @@ struct Simulation::Impl {
   std::int64_t isum_steps = 0;
   double drag = 0;
 
-  // Neighbour data.
+  // Neighbour data: the candidate list (skin neighbor_skin, from the grid)
+  // and the contact list drawn from it (skin contact_skin), over which the
+  // pair loop and the gather run; the springs live in the contact list.
   CellGrid grid;
-  HalfList list, list_old;
-  std::vector<double> xi, xi_old, pfx, pfy, pft;
-  std::vector<double> xref, yref;
+  HalfList cand_list, list, list_old;
+  std::vector<double> cand_xi, xi, xi_old, pfx, pfy, pft;
+  std::vector<std::int32_t> from_cand, from_cand_old;  // slot in cand_list of each contact pair
+  std::vector<double> xref, yref;                      // positions when the contact list was drawn
+  std::vector<double> xref_cand, yref_cand;  // positions when the candidate list was built
+  double cand_disp = 0;  // largest displacement since the candidate build, at the last draw, d
   ListScratch scratch;
   // Thread t owns disks [share[t], share[t + 1]): it kicks and gathers them
   // and computes the pairs of their rows.
@@ -417,7 +422,8 @@ struct Simulation::Impl {
   std::vector<double> ixref;
   double disp_at_intruder_build = 0;
   bool lists_valid = false;
-  std::int64_t rebuilds = 0;
+  std::int64_t rebuilds = 0;  // candidate list builds
+  std::int64_t draws = 0;     // contact list draws (one at each build, and between)
 
   double time = 0;
   std::int64_t step = 0;
@@ -430,7 +436,9 @@ struct Simulation::Impl {
   double intruder_acceleration(int k) const;
   void kick_drift(std::int32_t i0, std::int32_t i1, ThreadSlot& slot);
   void intruder_kick_drift(double& idisp);
-  void rebuild_disks();  // collective
+  void rebuild_disks();  // collective: candidate list, then the contact list
+  void draw_contacts(bool fresh_candidates, double dmax);  // collective
+  double candidate_displacement() const;
   void compute_shares(int nt);
   void rebuild_intruders();
   template <bool kRot>
@@ -460,6 +468,11 @@ Simulation::Impl::Impl(const Scene& s, const DynamicsParams& prm, const State& s
   drag = p.drag_force;
   if (!(p.neighbor_skin > 0) || !(p.intruder_skin > 0))
     throw std::invalid_argument("dem: neighbor_skin and intruder_skin must be positive (d)");
+  if (p.contact_skin == 0.0) p.contact_skin = 0.2 * p.neighbor_skin;
+  if (!(p.contact_skin > 0) || !(p.contact_skin <= p.neighbor_skin))
+    throw std::invalid_argument("dem: contact_skin = " + num(p.contact_skin) +
+                                " d must lie in (0, neighbor_skin = " + num(p.neighbor_skin) +
+                                " d], or be 0 for neighbor_skin / 5");
   if (!(p.max_overlap_fraction > 0))
     throw std::invalid_argument("dem: max_overlap_fraction must be positive");
   overlap_limit = 2.0 * p.max_overlap_fraction;
@@ -604,14 +617,51 @@ void Simulation::Impl::restore_springs(const std::vector<TangentialSpring>& spri
   }
 }
 
+// The candidate list from the grid; the springs of the contact list move
+// into it (transfer_springs: a contact list's rows are sorted like any
+// list's), and the contact list is drawn from it.
 void Simulation::Impl::rebuild_disks() {
 #pragma omp single
+  grid.bin(x.data(), y.data(), n);
+  build_half_list(grid, arrays(), p.neighbor_skin, cand_list, scratch);
+  transfer_springs(list, xi, cand_list, cand_xi, n);
+#pragma omp single
   {
-    grid.bin(x.data(), y.data(), n);
+    xref_cand = x;
+    yref_cand = y;
+    cand_disp = 0.0;
+    ++rebuilds;
+  }
+  draw_contacts(true, 0.0);
+#pragma omp single
+  compute_shares(omp_get_num_threads());
+}
+
+// The contact list: the candidate pairs within contact_skin of touching.
+// Unless the candidate list was just built (and holds the springs), the
+// springs of the present contact list first go back to their candidate
+// slots, all others zero: a pair out of the contact list is open and its
+// spring zero. Each thread does the rows of filter_half_list's static range,
+// so no barrier is needed between the two. dmax: the largest displacement
+// since the last draw, added to the intruder lists' bound (the reference
+// positions move to the present ones).
+void Simulation::Impl::draw_contacts(bool fresh_candidates, double dmax) {
+#pragma omp single
+  {
     std::swap(list, list_old);
     std::swap(xi, xi_old);
+    std::swap(from_cand, from_cand_old);
   }
-  build_half_list(grid, arrays(), p.neighbor_skin, list, scratch);
+  if (!fresh_candidates) {
+    const int nt = omp_get_num_threads(), tid = omp_get_thread_num();
+    const auto r0 = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * tid / nt);
+    const auto r1 = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * (tid + 1) / nt);
+    std::fill(cand_xi.begin() + cand_list.row_start[r0], cand_xi.begin() + cand_list.row_start[r1],
+              0.0);
+    for (std::int32_t q = list_old.row_start[r0]; q < list_old.row_start[r1]; ++q)
+      cand_xi[from_cand_old[q]] = xi_old[q];
+  }
+  filter_half_list(cand_list, cand_xi, arrays(), p.contact_skin, list, xi, from_cand, scratch);
 #pragma omp single
   {
     const std::size_t np = list.pairs();
@@ -620,10 +670,19 @@ void Simulation::Impl::rebuild_disks() {
     if (p.rotation) pft.assign(np, 0.0);
     xref = x;
     yref = y;
-    ++rebuilds;
-    compute_shares(omp_get_num_threads());
+    disp_at_intruder_build += dmax;
+    ++draws;
   }
-  transfer_springs(list_old, xi_old, list, xi, n);
+}
+
+// Largest displacement of a disk since the candidate build (serial).
+double Simulation::Impl::candidate_displacement() const {
+  double m2 = 0.0;
+  for (std::int32_t i = 0; i < n; ++i) {
+    const double dx = minimum_image(x[i] - xref_cand[i], lx, half_lx), dy = y[i] - yref_cand[i];
+    m2 = std::max(m2, dx * dx + dy * dy);
+  }
+  return std::sqrt(m2);
 }
 
 // Contiguous shares of disks of equal work: a disk's row of pairs, plus its
@@ -1080,22 +1139,34 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
         if (tid == 0) error_step = kick_flags ? step : step + 1;
         break;
       }
-      // B: rebuild decision (every thread computes the same one).
+      // B: list decisions (every thread computes the same ones). dmax is
+      // the largest displacement since the contact list was drawn. Once a
+      // disk may have moved half the contact skin, the list is drawn again,
+      // from the candidate list if that still holds every pair within the
+      // contact skin of touching (each disk moved less than half of
+      // neighbor_skin - contact_skin since its build), else after a build.
       double maxd2 = 0.0;
       for (int t = 0; t < nt; ++t) maxd2 = std::max(maxd2, slots[t].max_disp2);
       const double dmax = std::sqrt(maxd2);
-      const bool rebuild_d = 2.0 * dmax > p.neighbor_skin || !std::isfinite(dmax);
-      const bool rebuild_i =
-          ni > 0 && (rebuild_d || idisp_shared + dmax + disp_at_intruder_build > p.intruder_skin);
-      if (rebuild_d) {
-        rebuild_disks();  // also new shares (collective, ends in a barrier)
+      const bool draw = 2.0 * dmax > p.contact_skin || !std::isfinite(dmax);
+      const bool intruders_due =
+          ni > 0 && idisp_shared + dmax + disp_at_intruder_build > p.intruder_skin;
+      bool built = false;
+      if (draw) {
+#pragma omp single
+        cand_disp = candidate_displacement();
+        built = !std::isfinite(dmax) || !(2.0 * cand_disp <= p.neighbor_skin - p.contact_skin);
+        if (built)
+          rebuild_disks();  // also new shares (collective, ends in a barrier)
+        else
+          draw_contacts(false, dmax);  // collective
         i0 = share[tid];
         i1 = share[tid + 1];
       }
-      if (rebuild_i) {
+      if (intruders_due || (ni > 0 && built)) {
 #pragma omp single
         {
-          const double keep = rebuild_d ? 0.0 : dmax;
+          const double keep = draw ? 0.0 : dmax;
           rebuild_intruders();
           disp_at_intruder_build = keep;
         }
@@ -1298,6 +1369,13 @@ double Simulation::intruder_fy(int k) const {
 }
 std::int64_t Simulation::neighbor_pairs() const {
   return static_cast<std::int64_t>(impl_->list.pairs());
+}
+
+std::int64_t Simulation::candidate_pairs() const {
+  return static_cast<std::int64_t>(impl_->cand_list.pairs());
+}
+std::int64_t Simulation::contact_list_draws() const {
+  return impl_->draws;
 }
 
 std::int64_t Simulation::neighbor_rebuilds() const {

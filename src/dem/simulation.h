@@ -60,22 +60,24 @@ class InstabilityError : public std::runtime_error {
 
 // One open contact, for stress analysis (sum of r_ij F_ij per particle).
 struct ContactRecord {
-  std::int64_t i = 0, j = 0;    // particle ids (i < j; an intruder is always i)
+  std::int64_t i = 0, j = 0;          // particle ids (i < j; an intruder is always i)
   double branch_x = 0, branch_y = 0;  // r_i - r_j, minimum image, d
-  double fx = 0, fy = 0;        // force on i from j (on j: the negative), k_n d
-  double fn = 0, ft = 0;        // normal (along n = branch/|branch|) and tangential (along t = (-n_y, n_x)) parts, k_n d
-  double overlap = 0;           // r_i + r_j - |branch|, d
-  double xi = 0;                // tangential spring, d
-  bool sliding = false;         // at the Coulomb cap
+  double fx = 0, fy = 0;              // force on i from j (on j: the negative), k_n d
+  double fn = 0, ft = 0;  // normal (along n = branch/|branch|) and tangential (along t = (-n_y,
+                          // n_x)) parts, k_n d
+  double overlap = 0;     // r_i + r_j - |branch|, d
+  double xi = 0;          // tangential spring, d
+  bool sliding = false;   // at the Coulomb cap
 };
 
 // Intruder observables at one sampling instant.
 struct IntruderSample {
-  double time = 0;                  // t0
-  std::vector<double> x;            // unwrapped centre x, d
-  std::vector<double> vx;           // d/t0
-  std::vector<double> fx, fy;       // contact force at this instant (x: resistance, y: lift), k_n d
-  std::vector<double> fx_mean, fy_mean;  // contact force averaged over the steps since the previous sample, k_n d
+  double time = 0;             // t0
+  std::vector<double> x;       // unwrapped centre x, d
+  std::vector<double> vx;      // d/t0
+  std::vector<double> fx, fy;  // contact force at this instant (x: resistance, y: lift), k_n d
+  std::vector<double> fx_mean,
+      fy_mean;  // contact force averaged over the steps since the previous sample, k_n d
   std::int64_t steps_averaged = 0;
 };
 
@@ -93,7 +95,8 @@ class Simulation {
   void run(std::int64_t steps, const Progress& progress = {});
 
   // Runs `steps` steps and calls on_sample after every `every` steps.
-  void run_sampled(std::int64_t steps, std::int64_t every, const std::function<void(Simulation&)>& on_sample,
+  void run_sampled(std::int64_t steps, std::int64_t every,
+                   const std::function<void(Simulation&)>& on_sample,
                    const Progress& progress = {});
 
   void set_drag_force(double f_drag);  // per intruder, k_n d
@@ -108,20 +111,23 @@ class Simulation {
   double dt() const;
   int n_intruders() const;
   std::int64_t n_mobile() const;
-  double intruder_x(int k) const;    // unwrapped, d
-  double intruder_vx(int k) const;   // d/t0
-  double intruder_fx(int k) const;   // contact force along x at the current time, k_n d
-  double intruder_fy(int k) const;   // contact force along y (lift), k_n d
+  double intruder_x(int k) const;   // unwrapped, d
+  double intruder_vx(int k) const;  // d/t0
+  double intruder_fx(int k) const;  // contact force along x at the current time, k_n d
+  double intruder_fy(int k) const;  // contact force along y (lift), k_n d
   // Intruder observables now, with contact forces averaged since the
   // previous call (resets the average).
   IntruderSample sample_intruders();
 
-  double kinetic_energy() const;     // translational + rotational, mobile disks and intruders, k_n d^2
-  double max_overlap() const;        // largest overlap of any open contact now, d
+  double kinetic_energy() const;  // translational + rotational, mobile disks and intruders, k_n d^2
+  double max_overlap() const;     // largest overlap of any open contact now, d
   std::int64_t neighbor_rebuilds() const;
-  std::int64_t neighbor_pairs() const;  // disk-disk pairs in the current half list
+  std::int64_t neighbor_pairs() const;   // disk-disk pairs in the current contact list
+  std::int64_t candidate_pairs() const;  // disk-disk pairs in the current candidate list
+  std::int64_t contact_list_draws()
+      const;  // contact lists drawn (one at every rebuild, and between)
 
-  State state() const;                        // the complete state
+  State state() const;                          // the complete state
   std::vector<ContactRecord> contacts() const;  // open contacts with forces now
   // Positions of every particle (id order), for snapshots.
   void positions(std::vector<double>& x, std::vector<double>& y) const;

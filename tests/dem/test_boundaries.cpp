@@ -109,7 +109,8 @@ TEST(Boundaries, RigidGroupSharesOneVelocityIndependentDoesNot) {
     EXPECT_LT(v1, 0.0);  // the disk pushed the upper intruder
     if (mode == IntruderMotion::RigidGroup) {
       EXPECT_EQ(v0, v1);
-      EXPECT_NEAR(v1 * 200.0, sim.state().mass[0] * (-0.2 - sim.state().vx[0]), 1e-12);  // momentum to the pair
+      EXPECT_NEAR(v1 * 200.0, sim.state().mass[0] * (-0.2 - sim.state().vx[0]),
+                  1e-12);  // momentum to the pair
     } else {
       EXPECT_EQ(v0, 0.0);
       EXPECT_NEAR(v1 * 100.0, sim.state().mass[0] * (-0.2 - sim.state().vx[0]), 1e-12);
@@ -165,7 +166,8 @@ TEST(Boundaries, ContactListMatchesForcesAndBruteForce) {
     fy[c.i] += c.fy;
     fx[c.j] -= c.fx;
     fy[c.j] -= c.fy;
-    EXPECT_NEAR(std::hypot(c.branch_x, c.branch_y), s.radius[c.i] + s.radius[c.j] - c.overlap, 1e-12);
+    EXPECT_NEAR(std::hypot(c.branch_x, c.branch_y), s.radius[c.i] + s.radius[c.j] - c.overlap,
+                1e-12);
   }
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (s.kind[i] == 1) continue;
@@ -195,6 +197,43 @@ TEST(Boundaries, ResultsDoNotDependOnTheVerletSkin) {
   }
   EXPECT_NE(rebuilds[0], rebuilds[1]);
   EXPECT_EQ(hashes[0], hashes[1]);
+}
+
+// Nor does the contact list the pair loop runs over: drawn with a tiny
+// skin (redrawn often), with the default one (neighbor_skin / 5), or equal
+// to the candidate list (every draw a rebuild), on rotating disks whose
+// springs cross every draw. A contact_skin outside (0, neighbor_skin] that
+// is not 0 (the default) is refused.
+TEST(Boundaries, ResultsDoNotDependOnTheContactSkin) {
+  Scene scene = test::open_scene(30.0, 30.0, 250, 250);
+  scene.walls = true;
+  scene.n_intruders = 1;
+  const State packed = pack(scene, PackParams{}, 5).state;
+  const double skins[3] = {0.01, 0.0, 0.3};
+  std::uint64_t hashes[3];
+  std::int64_t draws[3], rebuilds[3];
+  for (int k = 0; k < 3; ++k) {
+    DynamicsParams p;
+    p.drag_force = 0.05;
+    p.rotation = true;
+    p.contact_skin = skins[k];
+    Simulation sim(scene, p, packed);
+    sim.run(1500);
+    hashes[k] = hash_state(sim.state());
+    draws[k] = sim.contact_list_draws();
+    rebuilds[k] = sim.neighbor_rebuilds();
+    EXPECT_LE(sim.neighbor_pairs(), sim.candidate_pairs());
+  }
+  EXPECT_GT(draws[0], 2 * draws[1]);  // the tiny skin redraws often
+  EXPECT_EQ(draws[2], rebuilds[2]);   // no draw between builds
+  EXPECT_GT(draws[1], rebuilds[1]);   // the default draws between them
+  EXPECT_EQ(hashes[0], hashes[1]);
+  EXPECT_EQ(hashes[2], hashes[1]);
+  for (double bad : {-0.1, 0.31}) {
+    DynamicsParams p;
+    p.contact_skin = bad;
+    EXPECT_THROW(Simulation(scene, p, packed), std::invalid_argument) << bad;
+  }
 }
 
 }  // namespace

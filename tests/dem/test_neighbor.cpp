@@ -156,5 +156,58 @@ TEST(NeighborList, RebuildIntoUsedBuffersGivesTheSameList) {
   expect_valid(list, small, 0.3);
 }
 
+// The contact list drawn from a candidate list: the brute-force pairs at
+// the smaller skin, owners and transpose valid, each pair's source slot and
+// spring carried, the same arrays for any thread count, and a second draw
+// into used buffers keeps nothing of the first.
+TEST(ContactList, DrawnFromTheCandidatesMatchesBruteForceForAnyThreadCount) {
+  const Disks d = random_disks(900, 24.0, 30.0, 7);
+  const HalfList candidates = build(d, 0.3, 1);
+  std::vector<double> cand_xi(candidates.pairs());
+  for (std::size_t q = 0; q < cand_xi.size(); ++q) cand_xi[q] = 1.0 + static_cast<double>(q);
+  const double skin = 0.06;
+  auto draw = [&](const Disks& disks, const HalfList& source, int threads, HalfList& out,
+                  std::vector<double>& out_xi, std::vector<std::int32_t>& from,
+                  ListScratch& scratch) {
+#pragma omp parallel num_threads(threads)
+    filter_half_list(source, cand_xi, disks.arrays(), skin, out, out_xi, from, scratch);
+  };
+  HalfList one;
+  std::vector<double> one_xi;
+  std::vector<std::int32_t> one_from;
+  ListScratch scratch;
+  draw(d, candidates, 1, one, one_xi, one_from, scratch);
+  expect_valid(one, d, skin);
+  EXPECT_LT(one.pairs(), candidates.pairs());
+  EXPECT_GT(one.pairs(), 600u);
+  ASSERT_EQ(one_from.size(), one.pairs());
+  ASSERT_EQ(one_xi.size(), one.pairs());
+  for (std::size_t p = 0; p < one.pairs(); ++p) {
+    const std::int32_t q = one_from[p];
+    ASSERT_GE(q, 0);
+    ASSERT_LT(static_cast<std::size_t>(q), candidates.pairs());
+    EXPECT_EQ(candidates.owner[q], one.owner[p]);
+    EXPECT_EQ(candidates.nbr[q], one.nbr[p]);
+    EXPECT_EQ(one_xi[p], cand_xi[q]);
+  }
+  for (int threads : {2, 3}) {
+    SCOPED_TRACE(threads);
+    HalfList other;
+    std::vector<double> other_xi;
+    std::vector<std::int32_t> other_from;
+    ListScratch other_scratch;
+    draw(d, candidates, threads, other, other_xi, other_from, other_scratch);
+    expect_same(other, one);
+    EXPECT_EQ(other_from, one_from);
+    EXPECT_EQ(other_xi, one_xi);
+  }
+  // Into the used buffers: a smaller scene.
+  const Disks small = random_disks(300, 24.0, 30.0, 8);
+  const HalfList small_candidates = build(small, 0.3, 2);
+  cand_xi.assign(small_candidates.pairs(), 0.5);
+  draw(small, small_candidates, 2, one, one_xi, one_from, scratch);
+  expect_valid(one, small, skin);
+}
+
 }  // namespace
 }  // namespace granudrag::dem
