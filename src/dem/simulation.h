@@ -63,11 +63,11 @@ struct ContactRecord {
   std::int64_t i = 0, j = 0;          // particle ids (i < j; an intruder is always i)
   double branch_x = 0, branch_y = 0;  // r_i - r_j, minimum image, d
   double fx = 0, fy = 0;              // force on i from j (on j: the negative), k_n d
-  double fn = 0, ft = 0;  // normal (along n = branch/|branch|) and tangential (along t = (-n_y,
-                          // n_x)) parts, k_n d
-  double overlap = 0;     // r_i + r_j - |branch|, d
-  double xi = 0;          // tangential spring, d
-  bool sliding = false;   // at the Coulomb cap
+  // Normal (along n = branch/|branch|) and tangential (along t = (-n_y, n_x)) parts, k_n d.
+  double fn = 0, ft = 0;
+  double overlap = 0;    // r_i + r_j - |branch|, d
+  double xi = 0;         // tangential spring, d
+  bool sliding = false;  // at the Coulomb cap
 };
 
 // Intruder observables at one sampling instant.
@@ -76,8 +76,8 @@ struct IntruderSample {
   std::vector<double> x;       // unwrapped centre x, d
   std::vector<double> vx;      // d/t0
   std::vector<double> fx, fy;  // contact force at this instant (x: resistance, y: lift), k_n d
-  std::vector<double> fx_mean,
-      fy_mean;  // contact force averaged over the steps since the previous sample, k_n d
+  // Contact force averaged over the steps since the previous sample, k_n d.
+  std::vector<double> fx_mean, fy_mean;
   std::int64_t steps_averaged = 0;
 };
 
