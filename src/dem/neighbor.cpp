@@ -263,9 +263,10 @@ void filter_half_list(const HalfList& source, const std::vector<double>& source_
   }
   ListScratch::PerThread& mine = scratch.threads[tid];
   const std::int32_t s0 = source.row_start[i0], s1 = source.row_start[i1];
-  if (mine.near.size() < static_cast<std::size_t>(s1 - s0))
-    mine.near.resize(static_cast<std::size_t>(s1 - s0));
-  mine.row_at.resize(static_cast<std::size_t>(i1 - i0));
+  const std::int32_t k0 = source.in_start[i0], k1 = source.in_start[i1];
+  const auto span = static_cast<std::size_t>(std::max(s1 - s0, k1 - k0)) + 1;
+  if (mine.near.size() < span) mine.near.resize(span);
+  if (mine.before.size() < span) mine.before.resize(span);
   {
     const std::int32_t* __restrict const own = source.owner.data();
     const std::int32_t* __restrict const nbr = source.nbr.data();
@@ -281,11 +282,15 @@ void filter_half_list(const HalfList& source, const std::vector<double>& source_
       const double cut = r[i] + r[j] + skin;
       near[q] = dx * dx + dy * dy < cut * cut ? 1 : 0;
     }
-    std::int64_t kept = 0;
-    for (std::int32_t i = i0; i < i1; ++i) {
-      mine.row_at[i - i0] = static_cast<std::int32_t>(kept);
-      for (std::int32_t q = source.row_start[i]; q < source.row_start[i + 1]; ++q) kept += near[q];
+    // The kept pairs before each pair, a flat running sum: a loop per row
+    // would end in a mispredicted exit at nearly every row.
+    std::int32_t* __restrict const before = mine.before.data() - s0;
+    std::int32_t kept = 0;
+    for (std::int32_t q = s0; q < s1; ++q) {
+      before[q] = kept;
+      kept += near[q];
     }
+    before[s1] = kept;
     mine.kept = kept;
   }
 #pragma omp barrier
@@ -307,31 +312,38 @@ void filter_half_list(const HalfList& source, const std::vector<double>& source_
   {
     const std::int32_t* const near = mine.near.data() - s0;
     std::int32_t* const to_out = scratch.to_out.data();
+    const std::int32_t* const before = mine.before.data() - s0;
     for (std::int32_t i = i0; i < i1; ++i)
-      out.row_start[i] = static_cast<std::int32_t>(offset + mine.row_at[i - i0]);
+      out.row_start[i] = static_cast<std::int32_t>(offset + before[source.row_start[i]]);
+    // Every pair up to the range's last kept one is written at the next
+    // free slot, which only a kept pair claims (a dropped pair's values are
+    // overwritten by the next kept one): no branch that the mix of kept and
+    // dropped pairs would make mispredict. Past the last kept pair the slot
+    // belongs to the next thread.
+    std::int32_t last = s1;
+    while (last > s0 && !near[last - 1]) --last;
     auto p = static_cast<std::int32_t>(offset);
-    for (std::int32_t q = s0; q < s1; ++q) {
-      if (near[q]) {
-        out.nbr[p] = source.nbr[q];
-        out.owner[p] = source.owner[q];
-        from_source[p] = q;
-        out_xi[p] = source_xi[q];
-        to_out[q] = p++;
-      } else {
-        to_out[q] = -1;
-      }
+    for (std::int32_t q = s0; q < last; ++q) {
+      out.nbr[p] = source.nbr[q];
+      out.owner[p] = source.owner[q];
+      from_source[p] = q;
+      out_xi[p] = source_xi[q];
+      to_out[q] = near[q] ? p : -1;
+      p += near[q];
     }
+    for (std::int32_t q = last; q < s1; ++q) to_out[q] = -1;
   }
 #pragma omp barrier
   // The transpose, for partners j of the same static range.
   {
     const std::int32_t* const to_out = scratch.to_out.data();
-    std::int64_t kept_in = 0;
-    for (std::int32_t j = i0; j < i1; ++j) {
-      mine.row_at[j - i0] = static_cast<std::int32_t>(kept_in);
-      for (std::int32_t k = source.in_start[j]; k < source.in_start[j + 1]; ++k)
-        kept_in += to_out[source.in_pair[k]] >= 0 ? 1 : 0;
+    std::int32_t* const before = mine.before.data() - k0;
+    std::int32_t kept_in = 0;
+    for (std::int32_t k = k0; k < k1; ++k) {
+      before[k] = kept_in;
+      kept_in += to_out[source.in_pair[k]] >= 0 ? 1 : 0;
     }
+    before[k1] = kept_in;
     mine.kept_in = kept_in;
   }
 #pragma omp barrier
@@ -339,13 +351,18 @@ void filter_half_list(const HalfList& source, const std::vector<double>& source_
     std::int64_t in_offset = 0;
     for (int t = 0; t < tid; ++t) in_offset += scratch.threads[t].kept_in;
     const std::int32_t* const to_out = scratch.to_out.data();
+    const std::int32_t* const before = mine.before.data() - k0;
     for (std::int32_t j = i0; j < i1; ++j)
-      out.in_start[j] = static_cast<std::int32_t>(in_offset + mine.row_at[j - i0]);
+      out.in_start[j] = static_cast<std::int32_t>(in_offset + before[source.in_start[j]]);
     if (i1 == n) out.in_start[n] = static_cast<std::int32_t>(total);
+    // Branchless as above, up to the last kept entry.
+    std::int32_t last = k1;
+    while (last > k0 && to_out[source.in_pair[last - 1]] < 0) --last;
     auto at = static_cast<std::int32_t>(in_offset);
-    for (std::int32_t k = source.in_start[i0]; k < source.in_start[i1]; ++k) {
+    for (std::int32_t k = k0; k < last; ++k) {
       const std::int32_t p = to_out[source.in_pair[k]];
-      if (p >= 0) out.in_pair[at++] = p;
+      out.in_pair[at] = p;
+      at += p >= 0 ? 1 : 0;
     }
   }
 #pragma omp barrier

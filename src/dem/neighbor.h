@@ -107,9 +107,10 @@ struct ListScratch {
     std::vector<std::int32_t> in_next;  // per disk j: its pairs from these rows, then the
                                         // next free slot of in_pair for them
     // filter_half_list: the distance test of each source pair of these
-    // rows (1 to keep), the start of each row among the kept pairs, and
-    // the number of pairs kept (of these rows, then of these partners).
-    std::vector<std::int32_t> near, row_at;
+    // rows (1 to keep), the number of kept pairs before each (of these
+    // rows, then of the transpose's entries of these partners), and their
+    // totals.
+    std::vector<std::int32_t> near, before;
     std::int64_t kept = 0, kept_in = 0;
   };
   std::vector<PerThread> threads;
@@ -135,7 +136,9 @@ void build_half_list(const CellGrid& grid, const DiskArrays& d, double skin, Hal
 // the transpose; from_source[p] is the slot in `source` of pair p and
 // out_xi[p] = source_xi[from_source[p]]. The same arrays for any number of
 // threads (static ranges of rows, assembled in thread order as in
-// build_half_list).
+// build_half_list). out, out_xi and from_source may hold the previous
+// draw: they are written only after the call's first barrier, so the team
+// may read them up to the call.
 void filter_half_list(const HalfList& source, const std::vector<double>& source_xi,
                       const DiskArrays& d, double skin, HalfList& out, std::vector<double>& out_xi,
                       std::vector<std::int32_t>& from_source, ListScratch& scratch);

@@ -404,10 +404,10 @@ struct Simulation::Impl {
   // and the contact list drawn from it (skin contact_skin), over which the
   // pair loop and the gather run; the springs live in the contact list.
   CellGrid grid;
-  HalfList cand_list, list, list_old;
-  std::vector<double> cand_xi, xi, xi_old, pfx, pfy, pft;
-  std::vector<std::int32_t> from_cand, from_cand_old;  // slot in cand_list of each contact pair
-  std::vector<double> xref, yref;                      // positions when the contact list was drawn
+  HalfList cand_list, list;
+  std::vector<double> cand_xi, xi, pfx, pfy, pft;
+  std::vector<std::int32_t> from_cand;       // slot in cand_list of each contact pair
+  std::vector<double> xref, yref;            // positions when the contact list was drawn
   std::vector<double> xref_cand, yref_cand;  // positions when the candidate list was built
   double cand_disp = 0;  // largest displacement since the candidate build, at the last draw, d
   ListScratch scratch;
@@ -642,32 +642,29 @@ void Simulation::Impl::rebuild_disks() {
 // springs of the present contact list first go back to their candidate
 // slots, all others zero: a pair out of the contact list is open and its
 // spring zero. Each thread does the rows of filter_half_list's static range,
-// so no barrier is needed between the two. dmax: the largest displacement
+// so no barrier is needed between the two, and the new list is written over
+// the old one (still in cache from the last step's pair loop), which
+// filter_half_list writes only after its first barrier. dmax: the largest displacement
 // since the last draw, added to the intruder lists' bound (the reference
 // positions move to the present ones).
 void Simulation::Impl::draw_contacts(bool fresh_candidates, double dmax) {
-#pragma omp single
-  {
-    std::swap(list, list_old);
-    std::swap(xi, xi_old);
-    std::swap(from_cand, from_cand_old);
-  }
   if (!fresh_candidates) {
     const int nt = omp_get_num_threads(), tid = omp_get_thread_num();
     const auto r0 = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * tid / nt);
     const auto r1 = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * (tid + 1) / nt);
     std::fill(cand_xi.begin() + cand_list.row_start[r0], cand_xi.begin() + cand_list.row_start[r1],
               0.0);
-    for (std::int32_t q = list_old.row_start[r0]; q < list_old.row_start[r1]; ++q)
-      cand_xi[from_cand_old[q]] = xi_old[q];
+    for (std::int32_t q = list.row_start[r0]; q < list.row_start[r1]; ++q)
+      cand_xi[from_cand[q]] = xi[q];
   }
   filter_half_list(cand_list, cand_xi, arrays(), p.contact_skin, list, xi, from_cand, scratch);
 #pragma omp single
   {
     const std::size_t np = list.pairs();
-    pfx.assign(np, 0.0);
-    pfy.assign(np, 0.0);
-    if (p.rotation) pft.assign(np, 0.0);
+    // Sized only: the pair loop writes every pair before the gather reads it.
+    pfx.resize(np);
+    pfy.resize(np);
+    if (p.rotation) pft.resize(np);
     xref = x;
     yref = y;
     disp_at_intruder_build += dmax;
