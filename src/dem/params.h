@@ -77,13 +77,16 @@ struct DynamicsParams {
   bool rotation = false;  // rotational degrees of freedom of the mobile disks (inertia m r^2 / 2);
                           // intruders never rotate
   IntruderMotion intruder_motion = IntruderMotion::RigidGroup;
-  double drag_force = 0.0;     // F_drag on each intruder along +x, k_n d
-  double dt = 0.0;             // time step, t0; 0 selects automatic_time_step()
-  double neighbor_skin = 0.3;  // Verlet skin of the disk-disk neighbour list, d
-  double contact_skin = 0.0;   // skin of the contact list the pair loop runs over, drawn from
-                               // the neighbour list; 0 < contact_skin <= neighbor_skin, or 0
-                               // for neighbor_skin / 5; never changes results, d
-  double intruder_skin = 1.0;  // Verlet skin of the intruder candidate lists, d
+  double drag_force = 0.0;          // F_drag on each intruder along +x, k_n d
+  double dt = 0.0;                  // time step, t0; 0 selects automatic_time_step()
+  double neighbor_skin = 0.3;       // Verlet skin of the disk-disk neighbour list, d
+  double contact_skin = 0.0;        // skin of the contact list the pair loop runs over, drawn from
+                                    // the neighbour list; 0 < contact_skin <= neighbor_skin, or 0
+                                    // for neighbor_skin / 5; never changes results, d
+  int contact_draw_min_steps = 15;  // a bed that would draw its contact list more often than
+                                    // every this many steps runs the neighbour list itself
+                                    // (>= 0; 0: always draw); never changes results, steps
+  double intruder_skin = 1.0;       // Verlet skin of the intruder candidate lists, d
   double max_overlap_fraction =
       0.25;         // watchdog: overlap / smaller diameter of the pair above this stops the run, 1
   int threads = 1;  // OpenMP threads; never changes results

@@ -410,6 +410,11 @@ struct Simulation::Impl {
   std::vector<double> xref, yref;            // positions when the contact list was drawn
   std::vector<double> xref_cand, yref_cand;  // positions when the candidate list was built
   double cand_disp = 0;  // largest displacement since the candidate build, at the last draw, d
+  // Skin of the contact list for the present candidate list: contact_skin,
+  // or neighbor_skin when draws would come too often to pay (the contact
+  // list is then the candidate list, drawn once per build).
+  double contact_skin_now = 0;
+  std::int64_t step_at_build = 0, draws_at_build = 0;
   ListScratch scratch;
   // Thread t owns disks [share[t], share[t + 1]): it kicks and gathers them
   // and computes the pairs of their rows.
@@ -439,6 +444,7 @@ struct Simulation::Impl {
   void rebuild_disks();  // collective: candidate list, then the contact list
   void draw_contacts(bool fresh_candidates, double dmax);  // collective
   double candidate_displacement() const;
+  void choose_contact_skin();
   void compute_shares(int nt);
   void rebuild_intruders();
   template <bool kRot>
@@ -473,6 +479,10 @@ Simulation::Impl::Impl(const Scene& s, const DynamicsParams& prm, const State& s
     throw std::invalid_argument("dem: contact_skin = " + num(p.contact_skin) +
                                 " d must lie in (0, neighbor_skin = " + num(p.neighbor_skin) +
                                 " d], or be 0 for neighbor_skin / 5");
+  if (p.contact_draw_min_steps < 0)
+    throw std::invalid_argument("dem: contact_draw_min_steps = " +
+                                std::to_string(p.contact_draw_min_steps) + " must be >= 0");
+  contact_skin_now = p.contact_skin;
   if (!(p.max_overlap_fraction > 0))
     throw std::invalid_argument("dem: max_overlap_fraction must be positive");
   overlap_limit = 2.0 * p.max_overlap_fraction;
@@ -630,9 +640,12 @@ void Simulation::Impl::rebuild_disks() {
     xref_cand = x;
     yref_cand = y;
     cand_disp = 0.0;
+    choose_contact_skin();
     ++rebuilds;
   }
   draw_contacts(true, 0.0);
+#pragma omp single
+  draws_at_build = draws;
 #pragma omp single
   compute_shares(omp_get_num_threads());
 }
@@ -657,7 +670,7 @@ void Simulation::Impl::draw_contacts(bool fresh_candidates, double dmax) {
     for (std::int32_t q = list.row_start[r0]; q < list.row_start[r1]; ++q)
       cand_xi[from_cand[q]] = xi[q];
   }
-  filter_half_list(cand_list, cand_xi, arrays(), p.contact_skin, list, xi, from_cand, scratch);
+  filter_half_list(cand_list, cand_xi, arrays(), contact_skin_now, list, xi, from_cand, scratch);
 #pragma omp single
   {
     const std::size_t np = list.pairs();
@@ -670,6 +683,27 @@ void Simulation::Impl::draw_contacts(bool fresh_candidates, double dmax) {
     disp_at_intruder_build += dmax;
     ++draws;
   }
+}
+
+// The contact skin for the candidate list being built, from how the last
+// one was used (serial). A draw costs about one step and saves a fifth of
+// the pair loop's pairs, so it pays while the draws are at least
+// contact_draw_min_steps apart: with contact_skin the last list's draws
+// came every life / (draws + 1) steps; with the neighbour skin (one draw
+// per build) they would have come every life * contact_skin / neighbor_skin
+// steps (the displacement per step is the same). Which skin is used
+// changes no result.
+void Simulation::Impl::choose_contact_skin() {
+  const std::int64_t life = step - step_at_build;
+  if (rebuilds > 0 && life > 0) {
+    const double interval =
+        contact_skin_now < p.neighbor_skin
+            ? static_cast<double>(life) / static_cast<double>(draws - draws_at_build + 1)
+            : static_cast<double>(life) * p.contact_skin / p.neighbor_skin;
+    contact_skin_now = interval >= static_cast<double>(p.contact_draw_min_steps) ? p.contact_skin
+                                                                                 : p.neighbor_skin;
+  }
+  step_at_build = step;
 }
 
 // Largest displacement of a disk since the candidate build (serial).
@@ -1145,14 +1179,14 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
       double maxd2 = 0.0;
       for (int t = 0; t < nt; ++t) maxd2 = std::max(maxd2, slots[t].max_disp2);
       const double dmax = std::sqrt(maxd2);
-      const bool draw = 2.0 * dmax > p.contact_skin || !std::isfinite(dmax);
+      const bool draw = 2.0 * dmax > contact_skin_now || !std::isfinite(dmax);
       const bool intruders_due =
           ni > 0 && idisp_shared + dmax + disp_at_intruder_build > p.intruder_skin;
       bool built = false;
       if (draw) {
 #pragma omp single
         cand_disp = candidate_displacement();
-        built = !std::isfinite(dmax) || !(2.0 * cand_disp <= p.neighbor_skin - p.contact_skin);
+        built = !std::isfinite(dmax) || !(2.0 * cand_disp <= p.neighbor_skin - contact_skin_now);
         if (built)
           rebuild_disks();  // also new shares (collective, ends in a barrier)
         else

@@ -200,40 +200,54 @@ TEST(Boundaries, ResultsDoNotDependOnTheVerletSkin) {
 }
 
 // Nor does the contact list the pair loop runs over: drawn with a tiny
-// skin (redrawn often), with the default one (neighbor_skin / 5), or equal
-// to the candidate list (every draw a rebuild), on rotating disks whose
-// springs cross every draw. A contact_skin outside (0, neighbor_skin] that
-// is not 0 (the default) is refused.
+// skin and forced to (redrawn often), with the default one (neighbor_skin /
+// 5), equal to the candidate list (every draw a rebuild), or with the tiny
+// skin left to the rule that falls back to the candidate list when draws
+// come too often; on rotating disks whose springs cross every draw. A
+// contact_skin outside (0, neighbor_skin] that is not 0 (the default), or a
+// negative contact_draw_min_steps, is refused.
 TEST(Boundaries, ResultsDoNotDependOnTheContactSkin) {
   Scene scene = test::open_scene(30.0, 30.0, 250, 250);
   scene.walls = true;
   scene.n_intruders = 1;
   const State packed = pack(scene, PackParams{}, 5).state;
-  const double skins[3] = {0.01, 0.0, 0.3};
-  std::uint64_t hashes[3];
-  std::int64_t draws[3], rebuilds[3];
-  for (int k = 0; k < 3; ++k) {
+  struct Case {
+    double skin;
+    int min_steps;
+  };
+  const Case cases[4] = {{0.01, 0}, {0.0, 15}, {0.3, 15}, {0.01, 15}};
+  std::uint64_t hashes[4];
+  std::int64_t draws[4], rebuilds[4];  // over the second half of the run
+  for (int k = 0; k < 4; ++k) {
     DynamicsParams p;
     p.drag_force = 0.05;
     p.rotation = true;
-    p.contact_skin = skins[k];
+    p.contact_skin = cases[k].skin;
+    p.contact_draw_min_steps = cases[k].min_steps;
     Simulation sim(scene, p, packed);
-    sim.run(1500);
+    sim.run(1000);
+    draws[k] = -sim.contact_list_draws();
+    rebuilds[k] = -sim.neighbor_rebuilds();
+    sim.run(1000);
     hashes[k] = hash_state(sim.state());
-    draws[k] = sim.contact_list_draws();
-    rebuilds[k] = sim.neighbor_rebuilds();
+    draws[k] += sim.contact_list_draws();
+    rebuilds[k] += sim.neighbor_rebuilds();
     EXPECT_LE(sim.neighbor_pairs(), sim.candidate_pairs());
   }
+  EXPECT_GT(rebuilds[0], 3);
   EXPECT_GT(draws[0], 2 * draws[1]);  // the tiny skin redraws often
-  EXPECT_EQ(draws[2], rebuilds[2]);   // no draw between builds
-  EXPECT_GT(draws[1], rebuilds[1]);   // the default draws between them
-  EXPECT_EQ(hashes[0], hashes[1]);
-  EXPECT_EQ(hashes[2], hashes[1]);
+  EXPECT_GT(draws[1], rebuilds[1]);   // the default draws between builds
+  EXPECT_EQ(draws[2], rebuilds[2]);   // no draw between them
+  EXPECT_EQ(draws[3], rebuilds[3]);   // the rule gave the tiny skin up
+  for (int k = 1; k < 4; ++k) EXPECT_EQ(hashes[k], hashes[0]) << k;
   for (double bad : {-0.1, 0.31}) {
     DynamicsParams p;
     p.contact_skin = bad;
     EXPECT_THROW(Simulation(scene, p, packed), std::invalid_argument) << bad;
   }
+  DynamicsParams p;
+  p.contact_draw_min_steps = -1;
+  EXPECT_THROW(Simulation(scene, p, packed), std::invalid_argument);
 }
 
 }  // namespace
