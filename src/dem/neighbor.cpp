@@ -10,10 +10,6 @@
 
 namespace granudrag::dem {
 
-namespace {
-
-// Static range of rows of the calling thread: the same split in
-// build_half_list, filter_half_list and assemble_half_list.
 std::pair<std::int32_t, std::int32_t> thread_rows(std::int32_t n) {
   const int nt = omp_get_num_threads();
   const int tid = omp_get_thread_num();
@@ -21,8 +17,8 @@ std::pair<std::int32_t, std::int32_t> thread_rows(std::int32_t n) {
           static_cast<std::int32_t>(static_cast<std::int64_t>(n) * (tid + 1) / nt)};
 }
 
+namespace {
 void assemble_half_list(HalfList& out, ListScratch& scratch, std::int32_t n);
-
 }  // namespace
 
 void CellGrid::setup(double lx, double y_lo, double y_hi, double min_cell) {

@@ -27,10 +27,10 @@
 //   list drawn from it by a distance test with a much smaller skin
 //   (filter_half_list), redrawn whenever a disk may have moved half that
 //   skin. In the paper's dense bed 42% of the candidate pairs are open at
-//   any time, but only 20% of the pairs within 0.06 d of contact: the
-//   pair loop and the gather see a fifth fewer pairs, and a redraw costs a
-//   pass over the candidates with six operands per pair, a fraction of a
-//   build. Results do not change: a pair left out of the contact list
+//   any time; those within 0.06 d of contact are a fifth fewer (28% of
+//   them open), which the pair loop and the gather feel, and a redraw
+//   costs a pass over the candidates with six operands per pair, a sixth
+//   of a build. Results do not change: a pair left out of the contact list
 //   stays open until the next redraw and contributes +0.0.
 //
 // build_half_list, filter_half_list and transfer_springs are collective:
@@ -39,6 +39,7 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "dem/lanes.h"
@@ -142,6 +143,10 @@ void build_half_list(const CellGrid& grid, const DiskArrays& d, double skin, Hal
 void filter_half_list(const HalfList& source, const std::vector<double>& source_xi,
                       const DiskArrays& d, double skin, HalfList& out, std::vector<double>& out_xi,
                       std::vector<std::int32_t>& from_source, ListScratch& scratch);
+
+// The static range of rows [first, second) of the calling thread in
+// build_half_list and filter_half_list (all rows outside a team).
+std::pair<std::int32_t, std::int32_t> thread_rows(std::int32_t n);
 
 // Copies the tangential springs of pairs present in both lists (rows sorted).
 void transfer_springs(const HalfList& old_list, const std::vector<double>& old_xi,

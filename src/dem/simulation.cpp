@@ -662,9 +662,7 @@ void Simulation::Impl::rebuild_disks() {
 // positions move to the present ones).
 void Simulation::Impl::draw_contacts(bool fresh_candidates, double dmax) {
   if (!fresh_candidates) {
-    const int nt = omp_get_num_threads(), tid = omp_get_thread_num();
-    const auto r0 = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * tid / nt);
-    const auto r1 = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * (tid + 1) / nt);
+    const auto [r0, r1] = thread_rows(n);
     std::fill(cand_xi.begin() + cand_list.row_start[r0], cand_xi.begin() + cand_list.row_start[r1],
               0.0);
     for (std::int32_t q = list.row_start[r0]; q < list.row_start[r1]; ++q)
