@@ -120,7 +120,9 @@ int list_build(int argc, char** argv) {
   std::printf("list build: %d disks, %zu pairs at skin %.3g d, %d x %d cells: %.1f us per build\n",
               n, list.pairs(), skin, grid.nx(), grid.ny(), best);
   // The contact list drawn from it, springs carried.
-  const double contact_skin = 0.2 * skin;  // the default of DynamicsParams
+  DynamicsParams at_skin;
+  at_skin.neighbor_skin = skin;
+  const double contact_skin = resolve_contact_skin(at_skin);
   const std::vector<double> list_xi(list.pairs(), 0.0);
   HalfList contacts;
   std::vector<double> contact_xi;

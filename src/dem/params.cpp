@@ -40,6 +40,10 @@ Scene paper_scene() {
   return s;
 }
 
+double resolve_contact_skin(const DynamicsParams& p) {
+  return p.contact_skin == 0.0 ? 0.2 * p.neighbor_skin : p.contact_skin;
+}
+
 double effective_mass(double mi, double mj) {
   if (!std::isfinite(mi)) return mj;
   if (!std::isfinite(mj)) return mi;

@@ -95,6 +95,10 @@ struct DynamicsParams {
 // Effective mass m_i m_j / (m_i + m_j); a fixed partner has infinite mass.
 double effective_mass(double mi, double mj);
 
+// The contact list's skin that p asks for: contact_skin, or neighbor_skin / 5
+// when it is 0, d.
+double resolve_contact_skin(const DynamicsParams& p);
+
 // Duration of a head-on contact of the linear spring-dashpot with effective
 // mass m_eff: t_c = pi / sqrt(k/m_eff - (eta/(2 m_eff))^2), t0. Returns the
 // undamped half period pi sqrt(m_eff/k) if the pair is over-damped.

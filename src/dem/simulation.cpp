@@ -426,7 +426,6 @@ struct Simulation::Impl {
   std::vector<IntruderContacts> ic;
   std::vector<double> ixref;
   double disp_at_intruder_build = 0;
-  bool lists_valid = false;
   std::int64_t rebuilds = 0;  // candidate list builds
   std::int64_t draws = 0;     // contact list draws (one at each build, and between)
 
@@ -474,7 +473,7 @@ Simulation::Impl::Impl(const Scene& s, const DynamicsParams& prm, const State& s
   drag = p.drag_force;
   if (!(p.neighbor_skin > 0) || !(p.intruder_skin > 0))
     throw std::invalid_argument("dem: neighbor_skin and intruder_skin must be positive (d)");
-  if (p.contact_skin == 0.0) p.contact_skin = 0.2 * p.neighbor_skin;
+  p.contact_skin = resolve_contact_skin(p);
   if (!(p.contact_skin > 0) || !(p.contact_skin <= p.neighbor_skin))
     throw std::invalid_argument("dem: contact_skin = " + num(p.contact_skin) +
                                 " d must lie in (0, neighbor_skin = " + num(p.neighbor_skin) +
