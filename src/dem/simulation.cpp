@@ -64,12 +64,14 @@
 
 #include <algorithm>
 #include <bit>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <sstream>
 #include <type_traits>
 #include <utility>
 
+#include "dem/barrier.h"
 #include "dem/contact_law.h"
 #include "dem/neighbor.h"
 
@@ -358,6 +360,11 @@ struct alignas(64) ThreadSlot {
   int overlap_flag = 0;  // pair forces: an overlap beyond its limit
   int drift_flag = 0;    // kick + drift: a position not finite or beyond a wall line
   int bad_flag = 0;      // second kick: a velocity or force not finite
+  // Time this thread spent on its share's work (phases A, C + D and E,
+  // not waiting at barriers or building lists) over timed_steps steps since
+  // the shares were last set, s: how fast it is (compute_shares).
+  double busy_seconds = 0.0;
+  std::int64_t timed_steps = 0;
 };
 
 constexpr int kErrNone = 0;
@@ -419,6 +426,12 @@ struct Simulation::Impl {
   // Thread t owns disks [share[t], share[t + 1]): it kicks and gathers them
   // and computes the pairs of their rows.
   std::vector<std::int32_t> share;
+  StepBarrier step_barrier;  // the two per step (dem/barrier.h)
+  // Work units (pairs + kDiskWork per mobile disk) of each share when it
+  // was set, and each thread's rate in work units per second, smoothed over
+  // the intervals between settings (0 until measured).
+  std::vector<std::int64_t> share_work;
+  std::vector<double> thread_rate;
   struct IntruderContacts {
     std::vector<std::int32_t> cand, cand_old;
     std::vector<double> xi, xi_old, fx, fy, ft;
@@ -713,25 +726,81 @@ double Simulation::Impl::candidate_displacement() const {
   return std::sqrt(m2);
 }
 
-// Contiguous shares of disks of equal work: a disk's row of pairs, plus its
-// kick and gather (worth about two pairs) for a mobile disk. Ids follow the
-// packer's spatial order, so a share is a band of the box: a thread reads
-// and writes mostly its own disks, and only the pairs across a band's edge
-// (and the intruder contacts there) move data between cores. Shares that
-// do not match the pairs a thread computes cost twice the time on two
-// cores. Which thread does what changes no bit of any result.
+// Contiguous shares of disks, each worth the time its thread takes. A
+// disk's work is its row of pairs, plus its kick and gather (worth about
+// two pairs) for a mobile disk. Ids follow the packer's spatial order, so a
+// share is a band of the box: a thread reads and writes mostly its own
+// disks, and only the pairs across a band's edge (and the intruder contacts
+// there) move data between cores.
+//
+// The shares are weighted by how fast each thread did its share's work
+// since they were last set (busy time per work unit, as LAMMPS's `balance
+// weight time`): the cores of a virtual machine are not equally fast, nor
+// is one core from one second to the next, and the last thread also moves
+// the intruders. With equal shares a step waits for the slowest thread.
+// The first shares, before any thread is timed, are equal. Which thread
+// does what changes no bit of any result (only the timing depends on the
+// clock).
 void Simulation::Impl::compute_shares(int nt) {
   constexpr std::int64_t kDiskWork = 2;
   share.assign(static_cast<std::size_t>(nt) + 1, n);
   share[0] = 0;
-  if (nt == 1 || list.row_start.size() != static_cast<std::size_t>(n) + 1) return;
-  const std::int64_t total = static_cast<std::int64_t>(list.pairs()) + kDiskWork * n_mobile;
+  if (nt == 1 || list.row_start.size() != static_cast<std::size_t>(n) + 1) {
+    share_work.assign(static_cast<std::size_t>(nt), 0);
+    return;
+  }
+  const auto row_work = [&](std::int32_t i) -> std::int64_t {
+    return list.row_start[i + 1] - list.row_start[i] + (i < n_mobile ? kDiskWork : 0);
+  };
+  // Each thread's rate over the last interval, then its weight: a rate
+  // measured over at least kMinSteps steps enters a running mean (half the
+  // old value, half the new); a thread not yet measured counts as the mean
+  // of those that are. No weight falls below a fifth of the mean, so a
+  // thread stalled once by the host keeps a share.
+  constexpr std::int64_t kMinSteps = 16;
+  if (thread_rate.size() != static_cast<std::size_t>(nt)) thread_rate.assign(nt, 0.0);
+  for (int t = 0; t < nt && t < static_cast<int>(slots.size()); ++t) {
+    ThreadSlot& sl = slots[t];
+    if (sl.timed_steps >= kMinSteps && sl.busy_seconds > 0.0 &&
+        t < static_cast<int>(share_work.size()) && share_work[t] > 0) {
+      const double rate = static_cast<double>(share_work[t]) * static_cast<double>(sl.timed_steps) /
+                          sl.busy_seconds;
+      thread_rate[t] = thread_rate[t] > 0.0 ? 0.5 * (thread_rate[t] + rate) : rate;
+    }
+    sl.busy_seconds = 0.0;
+    sl.timed_steps = 0;
+  }
+  double sum = 0.0;
+  int measured = 0;
+  for (const double r : thread_rate)
+    if (r > 0.0) {
+      sum += r;
+      ++measured;
+    }
+  std::vector<double> weight(nt, 1.0);
+  if (measured > 0) {
+    const double mean = sum / measured;
+    for (int t = 0; t < nt; ++t)
+      weight[t] = std::max(thread_rate[t] > 0.0 ? thread_rate[t] : mean, 0.2 * mean);
+  }
+  double wsum = 0.0;
+  for (const double w : weight) wsum += w;
+  std::int64_t total = 0;
+  for (std::int32_t i = 0; i < n; ++i) total += row_work(i);
   std::int64_t done = 0;
+  double target = static_cast<double>(total) * weight[0] / wsum;
   int t = 1;
   for (std::int32_t i = 0; i < n && t < nt; ++i) {
-    done += list.row_start[i + 1] - list.row_start[i] + (i < n_mobile ? kDiskWork : 0);
-    while (t < nt && done * nt >= total * t) share[t++] = i + 1;
+    done += row_work(i);
+    while (t < nt && static_cast<double>(done) >= target) {
+      share[t] = i + 1;
+      target += static_cast<double>(total) * weight[t] / wsum;
+      ++t;
+    }
   }
+  share_work.assign(static_cast<std::size_t>(nt), 0);
+  for (int u = 0; u < nt; ++u)
+    for (std::int32_t i = share[u]; i < share[u + 1]; ++i) share_work[u] += row_work(i);
 }
 
 // Serial (called inside `omp single` or outside any team). Uses the grid
@@ -1144,14 +1213,27 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
     const int nt = omp_get_num_threads();
     const int tid = omp_get_thread_num();
 #pragma omp single
-    compute_shares(nt);
+    {
+      compute_shares(nt);
+      step_barrier.reset(nt);
+    }
     std::int32_t i0 = share[tid], i1 = share[tid + 1];
     ThreadSlot& slot = slots[tid];
+    // Each thread's busy time for compute_shares (steady_clock, two
+    // readings per phase; not needed with one thread).
+    const bool timed = nt > 1;
+    const auto busy_since = [&](std::chrono::steady_clock::time_point t0) {
+      slot.busy_seconds +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
     for (std::int64_t s = 0; s < steps; ++s) {
       // A: kick + drift.
+      auto t_phase =
+          timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
       kick_drift(i0, i1, slot);
       if (tid == nt - 1) intruder_kick_drift(idisp_shared);
-#pragma omp barrier
+      if (timed) busy_since(t_phase);
+      step_barrier.wait();
       // Watchdog: the previous step's second kick (`step` counts that step),
       // then this step's drift (step + 1 is the step being taken).
       int kick_flags = 0, drift_flags = 0;
@@ -1201,9 +1283,11 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
       }
       // C + D: the pair forces and the intruder contacts of the thread's
       // share of disks.
+      if (timed) t_phase = std::chrono::steady_clock::now();
       pair_forces<kRot>(i0, i1, slot);
       slot.overlap_flag |= intruder_contacts<kRot>(i0, i1);
-#pragma omp barrier
+      if (timed) busy_since(t_phase);
+      step_barrier.wait();
       int overlap_flags = 0;
       for (int t = 0; t < nt; ++t) overlap_flags |= slots[t].overlap_flag;
       if (overlap_flags) {
@@ -1211,12 +1295,17 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
         break;
       }
       // E: gather + kick.
+      if (timed) t_phase = std::chrono::steady_clock::now();
       gather_kick<kRot>(i0, i1, slot);
       if (tid == nt - 1) {
         intruder_totals();
         intruder_kick();
         ++step;
         time += dt;
+      }
+      if (timed) {
+        busy_since(t_phase);
+        ++slot.timed_steps;
       }
     }
   }
