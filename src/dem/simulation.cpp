@@ -360,10 +360,13 @@ struct alignas(64) ThreadSlot {
   int overlap_flag = 0;  // pair forces: an overlap beyond its limit
   int drift_flag = 0;    // kick + drift: a position not finite or beyond a wall line
   int bad_flag = 0;      // second kick: a velocity or force not finite
-  // Time this thread spent on its share's work (phases A, C + D and E,
-  // not waiting at barriers or building lists) over timed_steps steps since
-  // the shares were last set, s: how fast it is (compute_shares).
-  double busy_seconds = 0.0;
+  // Time this thread spent on its shares' work over timed_steps steps since
+  // the shares were last set, s: on its rows' pair forces and intruder
+  // contacts (phases C + D), and on its disks' gather, kick and kick + drift
+  // (E and A); not waiting at barriers or building lists. How fast it is at
+  // each (compute_shares).
+  double busy_rows = 0.0;
+  double busy_disks = 0.0;
   std::int64_t timed_steps = 0;
 };
 
@@ -423,15 +426,19 @@ struct Simulation::Impl {
   double contact_skin_now = 0;
   std::int64_t step_at_build = 0, draws_at_build = 0;
   ListScratch scratch;
-  // Thread t owns disks [share[t], share[t + 1]): it kicks and gathers them
-  // and computes the pairs of their rows.
-  std::vector<std::int32_t> share;
+  // Thread t computes the pairs of rows [share[t], share[t + 1]) (and the
+  // intruder contacts of those disks) and kicks and gathers disks
+  // [disk_share[t], disk_share[t + 1]) (compute_shares).
+  std::vector<std::int32_t> share, disk_share;
   StepBarrier step_barrier;  // the two per step (dem/barrier.h)
-  // Work units (pairs + kDiskWork per mobile disk) of each share when it
+  // For each kind of share: the work units of each thread's share when it
   // was set, and each thread's rate in work units per second, smoothed over
   // the intervals between settings (0 until measured).
-  std::vector<std::int64_t> share_work;
-  std::vector<double> thread_rate;
+  struct ShareTiming {
+    std::vector<std::int64_t> work;
+    std::vector<double> rate;
+  };
+  ShareTiming row_timing, disk_timing;
   struct IntruderContacts {
     std::vector<std::int32_t> cand, cand_old;
     std::vector<double> xi, xi_old, fx, fy, ft;
@@ -726,72 +733,25 @@ double Simulation::Impl::candidate_displacement() const {
   return std::sqrt(m2);
 }
 
-// Contiguous shares of disks, each worth the time its thread takes. A
-// disk's work is its row of pairs, plus its kick and gather (worth about
-// two pairs) for a mobile disk. Ids follow the packer's spatial order, so a
-// share is a band of the box: a thread reads and writes mostly its own
-// disks, and only the pairs across a band's edge (and the intruder contacts
-// there) move data between cores.
-//
-// The shares are weighted by how fast each thread did its share's work
-// since they were last set (busy time per work unit, as LAMMPS's `balance
-// weight time`): the cores of a virtual machine are not equally fast, nor
-// is one core from one second to the next, and the last thread also moves
-// the intruders. With equal shares a step waits for the slowest thread.
-// The first shares, before any thread is timed, are equal. Which thread
-// does what changes no bit of any result (only the timing depends on the
-// clock).
-void Simulation::Impl::compute_shares(int nt) {
-  constexpr std::int64_t kDiskWork = 2;
+namespace {
+
+// Cuts [0, n) into nt contiguous shares, share t worth weight[t] / sum of
+// the weights of the total work (work(i) units for item i); the work of
+// each share goes to share_work.
+template <class Work>
+void cut_shares(std::int32_t n, int nt, const std::vector<double>& weight, Work&& work,
+                std::vector<std::int32_t>& share, std::vector<std::int64_t>& share_work) {
   share.assign(static_cast<std::size_t>(nt) + 1, n);
   share[0] = 0;
-  if (nt == 1 || list.row_start.size() != static_cast<std::size_t>(n) + 1) {
-    share_work.assign(static_cast<std::size_t>(nt), 0);
-    return;
-  }
-  const auto row_work = [&](std::int32_t i) -> std::int64_t {
-    return list.row_start[i + 1] - list.row_start[i] + (i < n_mobile ? kDiskWork : 0);
-  };
-  // Each thread's rate over the last interval, then its weight: a rate
-  // measured over at least kMinSteps steps enters a running mean (half the
-  // old value, half the new); a thread not yet measured counts as the mean
-  // of those that are. No weight falls below a fifth of the mean, so a
-  // thread stalled once by the host keeps a share.
-  constexpr std::int64_t kMinSteps = 16;
-  if (thread_rate.size() != static_cast<std::size_t>(nt)) thread_rate.assign(nt, 0.0);
-  for (int t = 0; t < nt && t < static_cast<int>(slots.size()); ++t) {
-    ThreadSlot& sl = slots[t];
-    if (sl.timed_steps >= kMinSteps && sl.busy_seconds > 0.0 &&
-        t < static_cast<int>(share_work.size()) && share_work[t] > 0) {
-      const double rate = static_cast<double>(share_work[t]) * static_cast<double>(sl.timed_steps) /
-                          sl.busy_seconds;
-      thread_rate[t] = thread_rate[t] > 0.0 ? 0.5 * (thread_rate[t] + rate) : rate;
-    }
-    sl.busy_seconds = 0.0;
-    sl.timed_steps = 0;
-  }
-  double sum = 0.0;
-  int measured = 0;
-  for (const double r : thread_rate)
-    if (r > 0.0) {
-      sum += r;
-      ++measured;
-    }
-  std::vector<double> weight(nt, 1.0);
-  if (measured > 0) {
-    const double mean = sum / measured;
-    for (int t = 0; t < nt; ++t)
-      weight[t] = std::max(thread_rate[t] > 0.0 ? thread_rate[t] : mean, 0.2 * mean);
-  }
   double wsum = 0.0;
   for (const double w : weight) wsum += w;
   std::int64_t total = 0;
-  for (std::int32_t i = 0; i < n; ++i) total += row_work(i);
+  for (std::int32_t i = 0; i < n; ++i) total += work(i);
   std::int64_t done = 0;
   double target = static_cast<double>(total) * weight[0] / wsum;
   int t = 1;
   for (std::int32_t i = 0; i < n && t < nt; ++i) {
-    done += row_work(i);
+    done += work(i);
     while (t < nt && static_cast<double>(done) >= target) {
       share[t] = i + 1;
       target += static_cast<double>(total) * weight[t] / wsum;
@@ -800,7 +760,99 @@ void Simulation::Impl::compute_shares(int nt) {
   }
   share_work.assign(static_cast<std::size_t>(nt), 0);
   for (int u = 0; u < nt; ++u)
-    for (std::int32_t i = share[u]; i < share[u + 1]; ++i) share_work[u] += row_work(i);
+    for (std::int32_t i = share[u]; i < share[u + 1]; ++i) share_work[u] += work(i);
+}
+
+// The weight of each thread in the next cut: its rate (work units per
+// second) over the interval since the last cut, busy[t] seconds for
+// `steps` steps of timing.work[t] units, entering a running mean (half
+// the old value, half the new) when measured over at least kMinSteps
+// steps. A thread not yet measured counts as the mean of those that are,
+// and no weight falls below a fifth of the mean, so that a thread stalled
+// once by the host keeps a share. All equal before any measurement.
+template <class Timing>
+std::vector<double> share_weights(int nt, Timing& timing, const std::vector<double>& busy,
+                                  const std::vector<std::int64_t>& steps) {
+  constexpr std::int64_t kMinSteps = 16;
+  if (timing.rate.size() != static_cast<std::size_t>(nt)) timing.rate.assign(nt, 0.0);
+  for (int t = 0; t < nt; ++t)
+    if (steps[t] >= kMinSteps && busy[t] > 0.0 && t < static_cast<int>(timing.work.size()) &&
+        timing.work[t] > 0) {
+      const double rate =
+          static_cast<double>(timing.work[t]) * static_cast<double>(steps[t]) / busy[t];
+      timing.rate[t] = timing.rate[t] > 0.0 ? 0.5 * (timing.rate[t] + rate) : rate;
+    }
+  double sum = 0.0;
+  int measured = 0;
+  for (const double r : timing.rate)
+    if (r > 0.0) {
+      sum += r;
+      ++measured;
+    }
+  std::vector<double> weight(nt, 1.0);
+  if (measured > 0) {
+    const double mean = sum / measured;
+    for (int t = 0; t < nt; ++t)
+      weight[t] = std::max(timing.rate[t] > 0.0 ? timing.rate[t] : mean, 0.2 * mean);
+  }
+  return weight;
+}
+
+}  // namespace
+
+// The threads' shares: contiguous ranges of rows (their pairs, and the
+// intruder contacts of those disks: phases C + D, between the two
+// barriers) and of disks (their gather and kick, and the next step's kick
+// and drift: phases E and A, from the second barrier to the first). The two
+// phases are balanced apart, since a thread waits at each barrier for the
+// slowest. A row's work is its number of pairs; a disk's is its pairs (the
+// gather reads each pair's force once at each end) plus kDiskWork for the
+// kicks of a mobile disk. Ids follow the packer's spatial order, so a share
+// is a band of the box and the two kinds of share of a thread nearly
+// coincide: a thread reads and writes mostly its own disks, and only the
+// pairs across a band's edge (and the intruder contacts there) move data
+// between cores.
+//
+// The shares are weighted by how fast each thread did each kind of work
+// since they were last set (busy time per work unit, as LAMMPS's `balance
+// weight time`): the cores of a virtual machine are not equally fast, nor
+// is one core from one second to the next, and the last thread also moves
+// the intruders. With equal shares a step waits for the slowest thread.
+// The first shares, before any thread is timed, are equal. Which thread
+// does what changes no bit of any result (only the timing depends on the
+// clock): each pair's force and each disk's sum are computed the same way
+// by whichever thread.
+void Simulation::Impl::compute_shares(int nt) {
+  constexpr std::int64_t kDiskWork = 2;
+  if (nt == 1 || list.row_start.size() != static_cast<std::size_t>(n) + 1) {
+    share.assign(static_cast<std::size_t>(nt) + 1, n);
+    share[0] = 0;
+    disk_share = share;
+    row_timing.work.assign(nt, 0);
+    disk_timing.work.assign(nt, 0);
+    return;
+  }
+  std::vector<double> busy_rows(nt, 0.0), busy_disks(nt, 0.0);
+  std::vector<std::int64_t> steps(nt, 0);
+  for (int t = 0; t < nt && t < static_cast<int>(slots.size()); ++t) {
+    ThreadSlot& sl = slots[t];
+    busy_rows[t] = sl.busy_rows;
+    busy_disks[t] = sl.busy_disks;
+    steps[t] = sl.timed_steps;
+    sl.busy_rows = sl.busy_disks = 0.0;
+    sl.timed_steps = 0;
+  }
+  const std::int32_t* rs = list.row_start.data();
+  const std::int32_t* is = list.in_start.data();
+  cut_shares(
+      n, nt, share_weights(nt, row_timing, busy_rows, steps),
+      [&](std::int32_t i) -> std::int64_t { return rs[i + 1] - rs[i]; }, share, row_timing.work);
+  cut_shares(
+      n, nt, share_weights(nt, disk_timing, busy_disks, steps),
+      [&](std::int32_t i) -> std::int64_t {
+        return rs[i + 1] - rs[i] + is[i + 1] - is[i] + (i < n_mobile ? kDiskWork : 0);
+      },
+      disk_share, disk_timing.work);
 }
 
 // Serial (called inside `omp single` or outside any team). Uses the grid
@@ -1217,22 +1269,22 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
       compute_shares(nt);
       step_barrier.reset(nt);
     }
-    std::int32_t i0 = share[tid], i1 = share[tid + 1];
+    std::int32_t i0 = share[tid], i1 = share[tid + 1];            // rows
+    std::int32_t d0 = disk_share[tid], d1 = disk_share[tid + 1];  // disks
     ThreadSlot& slot = slots[tid];
     // Each thread's busy time for compute_shares (steady_clock, two
     // readings per phase; not needed with one thread).
     const bool timed = nt > 1;
-    const auto busy_since = [&](std::chrono::steady_clock::time_point t0) {
-      slot.busy_seconds +=
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto since = [](std::chrono::steady_clock::time_point t0) {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     };
     for (std::int64_t s = 0; s < steps; ++s) {
       // A: kick + drift.
       auto t_phase =
           timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
-      kick_drift(i0, i1, slot);
+      kick_drift(d0, d1, slot);
       if (tid == nt - 1) intruder_kick_drift(idisp_shared);
-      if (timed) busy_since(t_phase);
+      if (timed) slot.busy_disks += since(t_phase);
       step_barrier.wait();
       // Watchdog: the previous step's second kick (`step` counts that step),
       // then this step's drift (step + 1 is the step being taken).
@@ -1272,6 +1324,8 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
           draw_contacts(false, dmax);  // collective
         i0 = share[tid];
         i1 = share[tid + 1];
+        d0 = disk_share[tid];
+        d1 = disk_share[tid + 1];
       }
       if (intruders_due || (ni > 0 && built)) {
 #pragma omp single
@@ -1286,7 +1340,7 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
       if (timed) t_phase = std::chrono::steady_clock::now();
       pair_forces<kRot>(i0, i1, slot);
       slot.overlap_flag |= intruder_contacts<kRot>(i0, i1);
-      if (timed) busy_since(t_phase);
+      if (timed) slot.busy_rows += since(t_phase);
       step_barrier.wait();
       int overlap_flags = 0;
       for (int t = 0; t < nt; ++t) overlap_flags |= slots[t].overlap_flag;
@@ -1296,7 +1350,7 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
       }
       // E: gather + kick.
       if (timed) t_phase = std::chrono::steady_clock::now();
-      gather_kick<kRot>(i0, i1, slot);
+      gather_kick<kRot>(d0, d1, slot);
       if (tid == nt - 1) {
         intruder_totals();
         intruder_kick();
@@ -1304,7 +1358,7 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
         time += dt;
       }
       if (timed) {
-        busy_since(t_phase);
+        slot.busy_disks += since(t_phase);
         ++slot.timed_steps;
       }
     }
