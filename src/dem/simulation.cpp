@@ -1264,9 +1264,12 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
   {
     const int nt = omp_get_num_threads();
     const int tid = omp_get_thread_num();
+    // The shares of the last call stand while the team is the same (they
+    // are recut at each list build): the threads' timing then goes on
+    // across calls, which the samplers make every few steps.
 #pragma omp single
     {
-      compute_shares(nt);
+      if (share.size() != static_cast<std::size_t>(nt) + 1 || share.back() != n) compute_shares(nt);
       step_barrier.reset(nt);
     }
     std::int32_t i0 = share[tid], i1 = share[tid + 1];            // rows
