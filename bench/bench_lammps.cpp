@@ -34,6 +34,9 @@
 //     granudrag alone on the same start state (bottom friction off and/or
 //     on; default skin, 1 thread), for profiling and for choosing the
 //     neighbour skin: no LAMMPS needed
+//   bench_lammps --speedup [steps] [pairs] [off|on|both]
+//     granudrag's 2-thread speed-up alone, from runs on 1 and 2 threads
+//     interleaved in one process (also printed after the main table)
 //   bench_lammps --scaling [max_N] [steps] [workdir]
 //     the cost per particle-step of both codes against N: the paper's set-up
 //     at N = 4k, 16k, 64k, 256k (box from the size model, as bench_scaling),
@@ -292,11 +295,53 @@ int scaling(std::int64_t max_n, long steps, const std::string& dir) {
   return 0;
 }
 
+// The 2-thread speed-up from runs on 1 and 2 threads interleaved (1, 2,
+// 1, 2, ...) in this process, bottom friction off and/or on (`which`);
+// prints each and returns the median of the last. The rows of the main
+// table are a minute apart, and this VM's cores change speed from second
+// to second (docs/performance.md).
+double interleaved_speedups(const Scene& scene, const DynamicsParams& p, const State& start,
+                            long steps, int pairs, const std::string& which) {
+  const std::size_t n = start.size();
+  double last = 0.0;
+  for (bool friction : {false, true}) {
+    if (which == (friction ? "off" : "on")) continue;
+    DynamicsParams q = p;
+    q.bottom_friction = friction ? BottomFriction::NaiveSign : BottomFriction::Off;
+    std::vector<double> speedups, rate1, rate2;
+    for (int k = 0; k < pairs; ++k) {
+      q.threads = 1;
+      const double one = run_granudrag(scene, q, start, steps).seconds;
+      q.threads = 2;
+      const double two = run_granudrag(scene, q, start, steps).seconds;
+      speedups.push_back(one / two);
+      rate1.push_back(double(n) * double(steps) / one);
+      rate2.push_back(double(n) * double(steps) / two);
+    }
+    std::printf("2-thread speed-up, bottom friction %s, interleaved pairs: %.2fx (",
+                friction ? "on" : "off", median(speedups));
+    for (std::size_t k = 0; k < speedups.size(); ++k)
+      std::printf("%s%.2f", k ? " " : "", speedups[k]);
+    std::printf("; medians %.4g and %.4g p-s/s)\n", median(rate1), median(rate2));
+    std::fflush(stdout);
+    last = median(speedups);
+  }
+  return last;
+}
+
 int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "--scaling") {
     if (!lmp_found()) return 1;
     return scaling(argc > 2 ? std::atoll(argv[2]) : 256000, argc > 3 ? std::atol(argv[3]) : 1000,
                    argc > 4 ? argv[4] : "/tmp/granudrag-lammps");
+  }
+  if (argc > 1 && std::string(argv[1]) == "--speedup") {
+    const Scene scene = paper_scene();
+    const DynamicsParams p = benchmark_dynamics();
+    const State start = warmed_start(scene, p);
+    interleaved_speedups(scene, p, start, argc > 2 ? std::atol(argv[2]) : 5000,
+                         argc > 3 ? std::atoi(argv[3]) : 3, argc > 4 ? argv[4] : "both");
+    return 0;
   }
   if (argc > 1 && std::string(argv[1]) == "--ours-only") {
     const Scene scene = paper_scene();
@@ -392,8 +437,14 @@ int main(int argc, char** argv) {
                 friction ? "on (sign law)" : "off", "1", median(ours), median(theirs),
                 median(ratios), last_ours.displacement, last_theirs.displacement);
   }
+  // The 2-thread speed-up from runs on 1 and 2 threads interleaved (1, 2,
+  // 1, 2, ...): the rows above are a minute apart, and this VM's cores
+  // change speed from second to second (docs/performance.md).
+  interleaved_speedups(scene, p, start, steps, pairs, "off");
+  const double speedup_on = interleaved_speedups(scene, p, start, steps, pairs, "on");
   std::printf(
-      "with bottom friction: granudrag %.2fx LAMMPS serial; granudrag 2-thread speedup %.2fx\n",
-      serial_ratio, ours_rate[1] / ours_rate[0]);
+      "with bottom friction: granudrag %.2fx LAMMPS serial; granudrag 2-thread speedup %.2fx "
+      "(rows), %.2fx (interleaved)\n",
+      serial_ratio, ours_rate[1] / ours_rate[0], speedup_on);
   return 0;
 }

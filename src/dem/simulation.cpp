@@ -360,13 +360,13 @@ struct alignas(64) ThreadSlot {
   int overlap_flag = 0;  // pair forces: an overlap beyond its limit
   int drift_flag = 0;    // kick + drift: a position not finite or beyond a wall line
   int bad_flag = 0;      // second kick: a velocity or force not finite
-  // Time this thread spent on its shares' work over timed_steps steps since
-  // the shares were last set, s: on its rows' pair forces and intruder
-  // contacts (phases C + D), and on its disks' gather, kick and kick + drift
-  // (E and A); not waiting at barriers or building lists. How fast it is at
-  // each (compute_shares).
-  double busy_rows = 0.0;
-  double busy_disks = 0.0;
+  // How fast this thread is at each kind of work (compute_shares): the time
+  // it spent, s, and the work units it did, over timed_steps steps since its
+  // rates were last taken, on its rows' pair forces and intruder contacts
+  // (phases C + D) and on its disks' gather, kick and kick + drift (E and
+  // A); not waiting at barriers or building lists.
+  double busy_rows = 0.0, busy_disks = 0.0;
+  double done_rows = 0.0, done_disks = 0.0;
   std::int64_t timed_steps = 0;
 };
 
@@ -763,23 +763,20 @@ void cut_shares(std::int32_t n, int nt, const std::vector<double>& weight, Work&
     for (std::int32_t i = share[u]; i < share[u + 1]; ++i) share_work[u] += work(i);
 }
 
-// The weight of each thread in the next cut: its rate (work units per
-// second) over the interval since the last cut, busy[t] seconds for
-// `steps` steps of timing.work[t] units, entering a running mean (half
-// the old value, half the new) when measured over at least kMinSteps
-// steps. A thread not yet measured counts as the mean of those that are,
+// The weight of each thread in the next cut: its rate, done[t] work units
+// in busy[t] seconds (measured[t]: over enough steps to count; else the
+// old rate stands), entering a running mean (half the old value, half the
+// new). A thread not yet measured counts as the mean of those that are,
 // and no weight falls below a fifth of the mean, so that a thread stalled
 // once by the host keeps a share. All equal before any measurement.
 template <class Timing>
-std::vector<double> share_weights(int nt, Timing& timing, const std::vector<double>& busy,
-                                  const std::vector<std::int64_t>& steps) {
-  constexpr std::int64_t kMinSteps = 16;
+std::vector<double> share_weights(int nt, Timing& timing, const std::vector<double>& done,
+                                  const std::vector<double>& busy,
+                                  const std::vector<char>& measured_now) {
   if (timing.rate.size() != static_cast<std::size_t>(nt)) timing.rate.assign(nt, 0.0);
   for (int t = 0; t < nt; ++t)
-    if (steps[t] >= kMinSteps && busy[t] > 0.0 && t < static_cast<int>(timing.work.size()) &&
-        timing.work[t] > 0) {
-      const double rate =
-          static_cast<double>(timing.work[t]) * static_cast<double>(steps[t]) / busy[t];
+    if (measured_now[t] && busy[t] > 0.0 && done[t] > 0.0) {
+      const double rate = done[t] / busy[t];
       timing.rate[t] = timing.rate[t] > 0.0 ? 0.5 * (timing.rate[t] + rate) : rate;
     }
   double sum = 0.0;
@@ -832,23 +829,30 @@ void Simulation::Impl::compute_shares(int nt) {
     disk_timing.work.assign(nt, 0);
     return;
   }
-  std::vector<double> busy_rows(nt, 0.0), busy_disks(nt, 0.0);
-  std::vector<std::int64_t> steps(nt, 0);
+  // A thread's rates are taken once it has been timed over kMinSteps
+  // steps, which may span several cuts when the lists are built often.
+  constexpr std::int64_t kMinSteps = 16;
+  std::vector<double> busy_rows(nt, 0.0), busy_disks(nt, 0.0), done_rows(nt, 0.0),
+      done_disks(nt, 0.0);
+  std::vector<char> measured(nt, 0);
   for (int t = 0; t < nt && t < static_cast<int>(slots.size()); ++t) {
     ThreadSlot& sl = slots[t];
+    if (sl.timed_steps < kMinSteps) continue;
+    measured[t] = 1;
     busy_rows[t] = sl.busy_rows;
     busy_disks[t] = sl.busy_disks;
-    steps[t] = sl.timed_steps;
-    sl.busy_rows = sl.busy_disks = 0.0;
+    done_rows[t] = sl.done_rows;
+    done_disks[t] = sl.done_disks;
+    sl.busy_rows = sl.busy_disks = sl.done_rows = sl.done_disks = 0.0;
     sl.timed_steps = 0;
   }
   const std::int32_t* rs = list.row_start.data();
   const std::int32_t* is = list.in_start.data();
   cut_shares(
-      n, nt, share_weights(nt, row_timing, busy_rows, steps),
+      n, nt, share_weights(nt, row_timing, done_rows, busy_rows, measured),
       [&](std::int32_t i) -> std::int64_t { return rs[i + 1] - rs[i]; }, share, row_timing.work);
   cut_shares(
-      n, nt, share_weights(nt, disk_timing, busy_disks, steps),
+      n, nt, share_weights(nt, disk_timing, done_disks, busy_disks, measured),
       [&](std::int32_t i) -> std::int64_t {
         return rs[i + 1] - rs[i] + is[i + 1] - is[i] + (i < n_mobile ? kDiskWork : 0);
       },
@@ -1362,6 +1366,8 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
       }
       if (timed) {
         slot.busy_disks += since(t_phase);
+        slot.done_rows += static_cast<double>(row_timing.work[tid]);
+        slot.done_disks += static_cast<double>(disk_timing.work[tid]);
         ++slot.timed_steps;
       }
     }
