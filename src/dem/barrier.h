@@ -55,7 +55,11 @@ class StepBarrier {
   }
 
  private:
-  static constexpr std::int64_t kSpins = 1 << 16;  // about 0.1-1 ms of pause instructions
+  // About 0.1-0.2 ms of pause instructions (40 ns each here): a hundred times the usual wait at a
+  // step's barrier, and short enough that a team sharing its cores with
+  // other work (two jobs of two threads on two cores) loses little before
+  // the waiter gives its core away.
+  static constexpr std::int64_t kSpins = 1 << 12;
   int threads_ = 1;
   alignas(64) std::atomic<int> arrived_{0};
   alignas(64) std::atomic<std::uint32_t> generation_{0};
