@@ -55,10 +55,10 @@ class StepBarrier {
   }
 
  private:
-  // About 0.1-0.2 ms of pause instructions (40 ns each here): a hundred times the usual wait at a
-  // step's barrier, and short enough that a team sharing its cores with
-  // other work (two jobs of two threads on two cores) loses little before
-  // the waiter gives its core away.
+  // About 0.1-0.2 ms of pause instructions (40 ns each here): a hundred
+  // times the usual wait at a step's barrier, and short enough that a team
+  // sharing its cores with other work (two jobs of two threads on two
+  // cores) loses little before the waiter gives its core away.
   static constexpr std::int64_t kSpins = 1 << 12;
   int threads_ = 1;
   alignas(64) std::atomic<int> arrived_{0};
