@@ -8,8 +8,10 @@
 // bumps it, the others see it change. It is a central counter with sense
 // reversal, the classic one for a few threads. A team of one returns at
 // once. A thread that has spun kSpins times without the generation moving
-// yields its core (std::this_thread::yield) between polls, so that a team
-// larger than the machine's free cores still makes progress.
+// sleeps on it (std::atomic::wait, a futex), so that a team sharing its
+// cores with other work does not burn the time the others need; the last
+// arrival's notify_all then makes a system call, only when a thread sleeps
+// (libstdc++ counts the sleepers).
 //
 // Memory: every thread's writes before wait() happen before every thread's
 // reads after it (the arrivals are a release sequence of read-modify-writes
@@ -19,7 +21,6 @@
 
 #include <atomic>
 #include <cstdint>
-#include <thread>
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
@@ -41,17 +42,19 @@ class StepBarrier {
     if (arrived_.fetch_add(1, std::memory_order_acq_rel) == threads_ - 1) {
       arrived_.store(0, std::memory_order_relaxed);
       generation_.store(gen + 1, std::memory_order_release);
+      generation_.notify_all();
       return;
     }
-    for (std::int64_t k = 0; generation_.load(std::memory_order_acquire) == gen; ++k) {
-      if (k < kSpins) {
+    for (std::int64_t k = 0; k < kSpins; ++k) {
+      if (generation_.load(std::memory_order_acquire) != gen) return;
 #if defined(__x86_64__) || defined(__i386__)
-        _mm_pause();
+      _mm_pause();
 #endif
-      } else {
-        std::this_thread::yield();
-      }
     }
+    // Sleep until the generation moves (a futex wait; the last arrival's
+    // notify_all makes a system call only when a thread sleeps).
+    while (generation_.load(std::memory_order_acquire) == gen)
+      generation_.wait(gen, std::memory_order_acquire);
   }
 
  private:
