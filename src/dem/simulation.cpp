@@ -31,17 +31,18 @@
 // (BottomFriction::NaiveSign) for comparison; it jitters around v = 0.
 //
 // Parallel structure: one OpenMP team per chunk of steps; each thread owns a
-// contiguous share of disk ids of equal work (compute_shares), which with
-// the packer's spatial numbering is a band of the box; two barriers per
-// step between the phases
-//   A kick + drift of the share (+ displacement for the Verlet skin) | barrier
+// contiguous share of rows and one of disks (compute_shares: each cut so
+// that every thread takes the same time over it, from the threads'
+// measured rates), which with the packer's spatial numbering are bands of
+// the box; two barriers per step (dem/barrier.h) between the phases
+//   A kick + drift of the disk share (+ displacement for the skin) | barrier
 //   B neighbour rebuild when a disk may have moved half the skin (all
 //     threads; new shares)
-//   C disk-disk pair forces of the share's rows (one per pair, into pair
+//   C disk-disk pair forces of the row share (one per pair, into pair
 //     arrays)
-//   D intruder contacts of the share's disks                          | barrier
-//   E per-disk gather in ascending partner id, then the second half kick;
-//     the last thread sums and moves the intruders
+//   D intruder contacts of the row share's disks                   | barrier
+//   E per-disk gather in ascending partner id, then the second half kick,
+//     of the disk share; the last thread sums and moves the intruders
 // and none after E: the next A of a thread reads only the disks it kicked.
 // A thread thus reads another's data only across its band's edges: on two
 // cores a step's cost is set by how many cache lines cross between them.
