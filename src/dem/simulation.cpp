@@ -724,14 +724,23 @@ void Simulation::Impl::choose_contact_skin() {
   step_at_build = step;
 }
 
-// Largest displacement of a disk since the candidate build (serial).
+// Largest displacement of a disk since the candidate build (serial). The
+// maximum is taken on the bits (nonnegative_order_bits, which skips a NaN
+// as std::max did), so that the x86-64-v3 build vectorises the loop: it
+// runs at every draw, while the other threads wait.
 double Simulation::Impl::candidate_displacement() const {
-  double m2 = 0.0;
+  const double* __restrict px = x.data();
+  const double* __restrict py = y.data();
+  const double* __restrict rx = xref_cand.data();
+  const double* __restrict ry = yref_cand.data();
+  const double box = lx, half_box = half_lx;
+  std::int64_t maxbits = 0;
   for (std::int32_t i = 0; i < n; ++i) {
-    const double dx = minimum_image(x[i] - xref_cand[i], lx, half_lx), dy = y[i] - yref_cand[i];
-    m2 = std::max(m2, dx * dx + dy * dy);
+    const double dx = minimum_image(px[i] - rx[i], box, half_box), dy = py[i] - ry[i];
+    const std::int64_t b = nonnegative_order_bits(dx * dx + dy * dy);
+    maxbits = b > maxbits ? b : maxbits;
   }
-  return std::sqrt(m2);
+  return std::sqrt(std::bit_cast<double>(maxbits));
 }
 
 namespace {
