@@ -1353,7 +1353,7 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
         }
       }
       // C + D: the pair forces and the intruder contacts of the thread's
-      // share of disks.
+      // share of rows.
       if (timed) t_phase = std::chrono::steady_clock::now();
       pair_forces<kRot>(i0, i1, slot);
       slot.overlap_flag |= intruder_contacts<kRot>(i0, i1);
