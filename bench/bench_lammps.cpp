@@ -24,8 +24,10 @@
 //     (LAMMPS: `fix addforce` with atom-style variables; ours: the naive
 //     sign law, BottomFriction::NaiveSign).
 // LAMMPS runs serially (`lmp`) and with 2 MPI ranks (`mpirun -np 2 lmp`);
-// granudrag with 1 and 2 OpenMP threads. The check that the two codes
-// simulate the same thing: the intruder displacement over the run.
+// granudrag with 1 and 2 OpenMP threads. The one-core runs of both codes
+// are pinned to the same CPU (this VM's CPUs differ in speed). The check
+// that the two codes simulate the same thing: the intruder displacement
+// over the run.
 //
 //   bench_lammps [steps] [pairs] [workdir] [lammps_skin]
 //     defaults 5000 steps, 3 interleaved pairs per setting, /tmp/granudrag-lammps,
@@ -44,6 +46,7 @@
 //     core, bottom friction off, runs interleaved (ours, LAMMPS, ours,
 //     LAMMPS; best of two each): shows whether a rise with N is the
 //     machine's memory or one code's
+#include <sched.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 
@@ -74,6 +77,32 @@ struct Timing {
   long long rebuilds = 0;     // neighbour-list rebuilds (ours)
   long long draws = 0;        // contact-list draws (ours)
 };
+
+// Pins the calling thread (and so the LAMMPS processes it starts, which
+// inherit it) to one CPU, or gives it back every CPU it had: the two codes
+// of a one-core pair then run on the same CPU, since this VM's CPUs differ
+// in speed (docs/performance.md). Returns the CPU pinned to, -1 if none.
+int pin_to_one_cpu(bool pin) {
+  static cpu_set_t all;
+  static bool saved = false;
+  if (!saved) {
+    CPU_ZERO(&all);
+    if (::sched_getaffinity(0, sizeof all, &all) != 0) return -1;
+    saved = true;
+  }
+  if (!pin) {
+    ::sched_setaffinity(0, sizeof all, &all);
+    return -1;
+  }
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &all)) {
+      cpu_set_t one;
+      CPU_ZERO(&one);
+      CPU_SET(c, &one);
+      return ::sched_setaffinity(0, sizeof one, &one) == 0 ? c : -1;
+    }
+  return -1;
+}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -264,6 +293,8 @@ bool lmp_found() {
 // The cost per particle-step of both codes against N (--scaling).
 int scaling(std::int64_t max_n, long steps, const std::string& dir) {
   ::mkdir(dir.c_str(), 0755);
+  const int cpu = pin_to_one_cpu(true);
+  if (cpu >= 0) std::printf("both codes on CPU %d\n", cpu);
   std::printf("%8s %8s %14s %14s %8s %14s %14s\n", "N", "steps", "ours p-s/s", "LAMMPS p-s/s",
               "ratio", "ours ns/p-step", "LAMMPS ns/p-s");
   for (std::int64_t n : {4000, 16000, 64000, 256000}) {
@@ -383,6 +414,8 @@ int main(int argc, char** argv) {
     q.bottom_friction = friction ? BottomFriction::NaiveSign : BottomFriction::Off;
     for (int workers : {1, 2}) {
       q.threads = workers;
+      const int cpu = pin_to_one_cpu(workers == 1);
+      if (workers == 1 && cpu >= 0) std::printf("    (both codes on CPU %d)\n", cpu);
       if (workers == 2) {
         DynamicsParams one = q;
         one.threads = 1;
@@ -424,6 +457,7 @@ int main(int argc, char** argv) {
     DynamicsParams q = p;
     q.bottom_friction = friction ? BottomFriction::NaiveSign : BottomFriction::Off;
     q.threads = 1;
+    pin_to_one_cpu(true);
     std::vector<double> ours, theirs, ratios;
     Timing last_ours, last_theirs;
     for (int k = 0; k < pairs; ++k) {
@@ -440,6 +474,7 @@ int main(int argc, char** argv) {
   // The 2-thread speed-up from runs on 1 and 2 threads interleaved (1, 2,
   // 1, 2, ...): the rows above are a minute apart, and this VM's cores
   // change speed from second to second (docs/performance.md).
+  pin_to_one_cpu(false);
   interleaved_speedups(scene, p, start, steps, pairs, "off");
   const double speedup_on = interleaved_speedups(scene, p, start, steps, pairs, "on");
   std::printf(
