@@ -471,9 +471,6 @@ int main(int argc, char** argv) {
                 friction ? "on (sign law)" : "off", "1", median(ours), median(theirs),
                 median(ratios), last_ours.displacement, last_theirs.displacement);
   }
-  // The 2-thread speed-up from runs on 1 and 2 threads interleaved (1, 2,
-  // 1, 2, ...): the rows above are a minute apart, and this VM's cores
-  // change speed from second to second (docs/performance.md).
   pin_to_one_cpu(false);
   interleaved_speedups(scene, p, start, steps, pairs, "off");
   const double speedup_on = interleaved_speedups(scene, p, start, steps, pairs, "on");

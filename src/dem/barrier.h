@@ -5,13 +5,11 @@
 // machine a system call costs about a microsecond, as much as a tenth of a
 // step's work on each of two cores (N = 4000, two barriers per step). This
 // barrier spins on a generation counter instead: the last thread to arrive
-// bumps it, the others see it change. It is a central counter with sense
-// reversal, the classic one for a few threads. A team of one returns at
-// once. A thread that has spun kSpins times without the generation moving
-// sleeps on it (std::atomic::wait, a futex), so that a team sharing its
-// cores with other work does not burn the time the others need; the last
-// arrival's notify_all then makes a system call, only when a thread sleeps
-// (libstdc++ counts the sleepers).
+// bumps it, the others see it change (a central counter barrier, the
+// classic one for a few threads). A team of one returns at once. A thread that has spun kSpins
+// times without the generation moving sleeps on it (std::atomic::wait, a futex), so that a team
+// sharing its cores with other work does not burn the time the others need; the last arrival's
+// notify_all then makes a system call, only when a thread sleeps (libstdc++ counts the sleepers).
 //
 // Memory: every thread's writes before wait() happen before every thread's
 // reads after it (the arrivals are a release sequence of read-modify-writes
