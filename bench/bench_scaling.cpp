@@ -7,7 +7,8 @@
 // and the force loop are O(N) and the hot arrays stay cache-friendly), the
 // pack time, and the memory per particle: the growth of the peak resident
 // set (getrusage) while the simulation of that N is built and run, divided
-// by N (sizes run in increasing order, so each one raises the peak).
+// by N (sizes run in increasing order, so each one raises the peak); and
+// the candidate-list builds and contact-list draws per 1000 steps.
 //
 // Each size is timed on at least 4e7 particle-steps (steps = max(steps,
 // 4e7 / N), so that the small systems do not run for a few hundredths of a
@@ -45,8 +46,9 @@ int main(int argc, char** argv) {
   const std::int64_t max_n = argc > 1 ? std::atoll(argv[1]) : 256000;
   const long steps = argc > 2 ? std::atol(argv[2]) : 1000;
   const int threads = argc > 3 ? std::atoi(argv[3]) : 1;
-  std::printf("%8s %8s %9s %7s %10s %8s %12s %14s %12s\n", "N", "Lx [d]", "Ly [d]", "phi",
-              "pack [s]", "steps", "best run [s]", "p-steps/s", "B/particle");
+  std::printf("%8s %8s %9s %7s %10s %8s %12s %14s %12s %10s %10s\n", "N", "Lx [d]", "Ly [d]", "phi",
+              "pack [s]", "steps", "best run [s]", "p-steps/s", "B/particle", "builds/1k",
+              "draws/1k");
   for (std::int64_t n : {1000, 4000, 16000, 64000, 256000}) {
     if (n > max_n) break;
     const dem::Scene scene = bench::size_model_scene(n);
@@ -65,6 +67,7 @@ int main(int argc, char** argv) {
     sim.run(500);
     const long timed = std::max<long>(steps, static_cast<long>(4e7 / double(n)));
     double run_s = 0.0;
+    const std::int64_t builds0 = sim.neighbor_rebuilds(), draws0 = sim.contact_list_draws();
     for (int repeat = 0; repeat < 3; ++repeat) {
       const auto t0 = std::chrono::steady_clock::now();
       sim.run(timed);
@@ -73,9 +76,13 @@ int main(int argc, char** argv) {
     }
     const double particles = double(packed.state.size());
     const double bytes = (peak_rss_mib() - rss0) * 1024.0 * 1024.0 / particles;
-    std::printf("%8lld %8.0f %9.2f %7.4f %10.2f %8ld %12.3f %14.4g %12.0f\n",
+    // List upkeep over the three timed runs, per 1000 steps.
+    const double per_k = 1000.0 / (3.0 * double(timed));
+    std::printf("%8lld %8.0f %9.2f %7.4f %10.2f %8ld %12.3f %14.4g %12.0f %10.1f %10.1f\n",
                 static_cast<long long>(n), scene.lx, scene.ly, packed.phi, pack_s, timed, run_s,
-                particles * double(timed) / run_s, bytes);
+                particles * double(timed) / run_s, bytes,
+                per_k * double(sim.neighbor_rebuilds() - builds0),
+                per_k * double(sim.contact_list_draws() - draws0));
     std::fflush(stdout);
   }
   return 0;

@@ -86,7 +86,10 @@ struct DynamicsParams {
   int contact_draw_min_steps = 15;  // a bed that would draw its contact list more often than
                                     // every this many steps runs the neighbour list itself
                                     // (>= 0; 0: always draw); never changes results, steps
-  double intruder_skin = 1.0;       // Verlet skin of the intruder candidate lists, d
+  int padded_gather_min_disks = 8192;  // a team whose threads have more disks than this each
+                                       // gathers the pair forces over fixed slots per disk
+                                       // (>= 0; 0: always); never changes results, disks
+  double intruder_skin = 1.0;          // Verlet skin of the intruder candidate lists, d
   double max_overlap_fraction =
       0.25;         // watchdog: overlap / smaller diameter of the pair above this stops the run, 1
   int threads = 1;  // OpenMP threads; never changes results

@@ -373,6 +373,39 @@ struct alignas(64) ThreadSlot {
 
 constexpr int kErrNone = 0;
 
+// Per disk, the pairs its gather sums, in the sum order (the pairs where it
+// is the partner j, ascending owner, then its own row, ascending j), padded
+// to kGatherWidth with the slot after the last pair, whose forces are +0.0.
+// The gather of a large system reads a fixed number of slots per disk
+// instead of looping over the list (gather_padded); pairs beyond
+// kGatherWidth (a disk touching more than six others) are read from the
+// list itself. `partner` is how many of the slots hold partner pairs
+// (their fx, fy enter with the opposite sign) and `total` how many pairs
+// the disk has (at most 255).
+constexpr int kGatherWidth = 6;
+struct GatherSlots {
+  std::vector<std::int32_t> pair;     // n * kGatherWidth
+  std::vector<std::uint8_t> partner;  // 0 ... kGatherWidth
+  std::vector<std::uint8_t> total;
+  bool valid = false;  // filled for the present contact list
+};
+
+// mask[c][k]: the sign bits of both lanes where slot k of a disk with c
+// partner pairs among its slots holds one (k < c), else zero; a table, so
+// that the gather computes no mask.
+struct PartnerSignTable {
+  Mask2 mask[kGatherWidth + 1][kGatherWidth];
+  constexpr PartnerSignTable() : mask{} {
+    constexpr auto kSign = static_cast<std::int64_t>(0x8000000000000000ULL);
+    for (int c = 0; c <= kGatherWidth; ++c)
+      for (int k = 0; k < kGatherWidth; ++k) {
+        const std::int64_t v = k < c ? kSign : 0;
+        mask[c][k] = Mask2{v, v};
+      }
+  }
+};
+constexpr PartnerSignTable kPartnerSign;
+
 }  // namespace
 
 struct Simulation::Impl {
@@ -416,7 +449,11 @@ struct Simulation::Impl {
   // pair loop and the gather run; the springs live in the contact list.
   CellGrid grid;
   HalfList cand_list, list;
+  // The pair forces on the owner i of each contact pair, pairs() + 1 long:
+  // the last stays +0.0 (the padding of gather_slots).
   std::vector<double> cand_xi, xi, pfx, pfy, pft;
+  GatherSlots gather_slots;
+  bool padded_gather = false;                // gather_kick reads gather_slots (use_padded_gather)
   std::vector<std::int32_t> from_cand;       // slot in cand_list of each contact pair
   std::vector<double> xref, yref;            // positions when the contact list was drawn
   std::vector<double> xref_cand, yref_cand;  // positions when the candidate list was built
@@ -463,6 +500,10 @@ struct Simulation::Impl {
   void intruder_kick_drift(double& idisp);
   void rebuild_disks();  // collective: candidate list, then the contact list
   void draw_contacts(bool fresh_candidates, double dmax);  // collective
+  void fill_gather_slots(std::int32_t i0, std::int32_t i1);
+  bool use_padded_gather(int nt) const {
+    return static_cast<std::int64_t>(n) > static_cast<std::int64_t>(p.padded_gather_min_disks) * nt;
+  }
   double candidate_displacement() const;
   void choose_contact_skin();
   void compute_shares(int nt);
@@ -502,6 +543,9 @@ Simulation::Impl::Impl(const Scene& s, const DynamicsParams& prm, const State& s
   if (p.contact_draw_min_steps < 0)
     throw std::invalid_argument("dem: contact_draw_min_steps = " +
                                 std::to_string(p.contact_draw_min_steps) + " must be >= 0");
+  if (p.padded_gather_min_disks < 0)
+    throw std::invalid_argument("dem: padded_gather_min_disks = " +
+                                std::to_string(p.padded_gather_min_disks) + " must be >= 0");
   contact_skin_now = p.contact_skin;
   if (!(p.max_overlap_fraction > 0))
     throw std::invalid_argument("dem: max_overlap_fraction must be positive");
@@ -689,17 +733,70 @@ void Simulation::Impl::draw_contacts(bool fresh_candidates, double dmax) {
       cand_xi[from_cand[q]] = xi[q];
   }
   filter_half_list(cand_list, cand_xi, arrays(), contact_skin_now, list, xi, from_cand, scratch);
+  const int nt = omp_get_num_threads();
 #pragma omp single
   {
+    // The pair loop writes every pair before the gather reads it; the one
+    // after them stays +0.0 (the gather's padding).
     const std::size_t np = list.pairs();
-    // Sized only: the pair loop writes every pair before the gather reads it.
-    pfx.resize(np);
-    pfy.resize(np);
-    if (p.rotation) pft.resize(np);
+    pfx.resize(np + 1);
+    pfy.resize(np + 1);
+    pfx[np] = pfy[np] = 0.0;
+    if (p.rotation) {
+      pft.resize(np + 1);
+      pft[np] = 0.0;
+    }
+    padded_gather = use_padded_gather(nt);
+    gather_slots.valid = padded_gather;
+    if (padded_gather) {
+      gather_slots.pair.resize(static_cast<std::size_t>(n) * kGatherWidth);
+      gather_slots.partner.resize(static_cast<std::size_t>(n));
+      gather_slots.total.resize(static_cast<std::size_t>(n));
+    }
+  }
+  if (padded_gather) {
+    // The slots of the static range of disks; the barrier at the end of the
+    // single below orders them before any gather.
+    const auto [r0, r1] = thread_rows(n);
+    fill_gather_slots(r0, r1);
+  }
+#pragma omp single
+  {
     xref = x;
     yref = y;
     disp_at_intruder_build += dmax;
     ++draws;
+  }
+}
+
+// The gather's slots (GatherSlots) of the present contact list for disks
+// [i0, i1). Slot k of disk i is its k-th partner pair, or a pair of its own
+// row after them, or the padding, chosen by integer selects: the counts
+// vary from disk to disk, and branches on them would mispredict as the
+// gather's loops did.
+void Simulation::Impl::fill_gather_slots(std::int32_t i0, std::int32_t i1) {
+  const std::int32_t* const rs = list.row_start.data();
+  const std::int32_t* const is = list.in_start.data();
+  static constexpr std::int32_t kNoPairs[1] = {0};
+  const std::int32_t* const ip = list.in_pair.empty() ? kNoPairs : list.in_pair.data();
+  const auto padding = static_cast<std::int32_t>(list.pairs());
+  const auto last_in =
+      std::max<std::int32_t>(static_cast<std::int32_t>(list.in_pair.size()) - 1, 0);
+  std::int32_t* const slot = gather_slots.pair.data();
+  std::uint8_t* const partner = gather_slots.partner.data();
+  std::uint8_t* const total = gather_slots.total.data();
+  for (std::int32_t i = i0; i < i1; ++i) {
+    const std::int32_t a = is[i], c_in = is[i + 1] - a;
+    const std::int32_t b = rs[i], c_all = c_in + rs[i + 1] - b;
+    for (std::int32_t k = 0; k < kGatherWidth; ++k) {
+      // Clamped, so that the index read is in range whichever is chosen.
+      const std::int32_t in_pair = ip[std::min(a + k, last_in)];
+      const std::int32_t own = b + k - c_in;
+      slot[static_cast<std::size_t>(i) * kGatherWidth + k] =
+          k < c_in ? in_pair : (k < c_all ? own : padding);
+    }
+    partner[i] = static_cast<std::uint8_t>(std::min(c_in, kGatherWidth));
+    total[i] = static_cast<std::uint8_t>(std::min(c_all, 255));
   }
 }
 
@@ -1102,6 +1199,90 @@ int disk_pair_loop(std::int32_t q0, std::int32_t q1, const std::int32_t* __restr
   return flag;
 }
 
+// The gathered pair forces of disks [i0, i1): per disk the sums of -fx,
+// -fy, +ft over its partner pairs (ascending owner), then of +fx, +fy, +ft
+// over its own row, in that order: the sum order does not depend on who
+// computes it. Two forms with the same bits:
+// * gather_loops runs over the list, two loops per disk. Their exits vary
+//   from disk to disk; the branch predictor learns the sequence of a few
+//   thousand disks from step to step (the list changes only at a draw), but
+//   not that of more, and then mispredicts at nearly every disk: about 10 ns
+//   per disk from a share of about 10000 disks on (docs/performance.md,
+//   "The gather of a large system").
+// * gather_padded reads the kGatherWidth slots of GatherSlots, with no
+//   branch but the rare one for a disk with more pairs. The (fx, fy) of a
+//   pair enter as one two-lane add, negated by the sign mask for a partner
+//   pair (a - b is a + (-b) exactly); the padding adds +0.0, which changes no
+//   sum (a sum that starts at +0.0 is never -0.0). It reads more than the
+//   loops do, and is slower than they are while the predictor holds the
+//   sequence.
+template <bool kRot>
+void gather_loops(std::int32_t i0, std::int32_t i1, const HalfList& list,
+                  const double* __restrict PFX, const double* __restrict PFY,
+                  const double* __restrict PFT, double* __restrict fx, double* __restrict fy,
+                  double* __restrict st) {
+  const std::int32_t* rs = list.row_start.data();
+  const std::int32_t* is = list.in_start.data();
+  const std::int32_t* ip = list.in_pair.data();
+  for (std::int32_t i = i0; i < i1; ++i) {
+    double sx = 0.0, sy = 0.0, t = 0.0;
+    for (std::int32_t q = is[i]; q < is[i + 1]; ++q) {
+      const std::int32_t pp = ip[q];
+      sx -= PFX[pp];
+      sy -= PFY[pp];
+      if constexpr (kRot) t += PFT[pp];
+    }
+    for (std::int32_t pp = rs[i]; pp < rs[i + 1]; ++pp) {
+      sx += PFX[pp];
+      sy += PFY[pp];
+      if constexpr (kRot) t += PFT[pp];
+    }
+    fx[i] = sx;
+    fy[i] = sy;
+    if constexpr (kRot) st[i] = t;
+  }
+}
+
+template <bool kRot>
+void gather_padded(std::int32_t i0, std::int32_t i1, const HalfList& list, const GatherSlots& slots,
+                   const double* __restrict PFX, const double* __restrict PFY,
+                   const double* __restrict PFT, double* __restrict fx, double* __restrict fy,
+                   double* __restrict st) {
+  const std::int32_t* __restrict const slot = slots.pair.data();
+  const std::uint8_t* __restrict const partner = slots.partner.data();
+  const std::uint8_t* __restrict const total = slots.total.data();
+  for (std::int32_t i = i0; i < i1; ++i) {
+    const std::int32_t* const mine = slot + static_cast<std::size_t>(i) * kGatherWidth;
+    const Mask2* const sign = kPartnerSign.mask[partner[i]];
+    Lane2 sxy = {0.0, 0.0};
+    double t = 0.0;
+#pragma GCC unroll 8
+    for (int k = 0; k < kGatherWidth; ++k) {
+      const std::int32_t pp = mine[k];
+      const Lane2 f = {PFX[pp], PFY[pp]};
+      sxy += reinterpret_cast<Lane2>(reinterpret_cast<Mask2>(f) ^ sign[k]);
+      if constexpr (kRot) t += PFT[pp];
+    }
+    if (total[i] > kGatherWidth) [[unlikely]] {
+      // The rest in the same order, from the list.
+      const std::int32_t a = list.in_start[i], a_end = list.in_start[i + 1];
+      for (std::int32_t q = a + kGatherWidth; q < a_end; ++q) {
+        const std::int32_t pp = list.in_pair[q];
+        sxy -= Lane2{PFX[pp], PFY[pp]};
+        if constexpr (kRot) t += PFT[pp];
+      }
+      const std::int32_t skip = std::max<std::int32_t>(0, kGatherWidth - (a_end - a));
+      for (std::int32_t pp = list.row_start[i] + skip; pp < list.row_start[i + 1]; ++pp) {
+        sxy += Lane2{PFX[pp], PFY[pp]};
+        if constexpr (kRot) t += PFT[pp];
+      }
+    }
+    fx[i] = sxy[0];
+    fy[i] = sxy[1];
+    if constexpr (kRot) st[i] = t;
+  }
+}
+
 // The pairs of rows [i0, i1), the disks of the calling thread's share. Each
 // pair's result does not depend on who computes it.
 template <bool kRot>
@@ -1182,9 +1363,6 @@ void Simulation::Impl::intruder_totals() {
 
 template <bool kRot>
 void Simulation::Impl::gather_kick(std::int32_t i0, std::int32_t i1, ThreadSlot& slot) {
-  const std::int32_t* rs = list.row_start.data();
-  const std::int32_t* is = list.in_start.data();
-  const std::int32_t* ip = list.in_pair.data();
   const double* PFX = pfx.data();
   const double* PFY = pfy.data();
   const double* PFT = kRot ? pft.data() : nullptr;
@@ -1192,23 +1370,10 @@ void Simulation::Impl::gather_kick(std::int32_t i0, std::int32_t i1, ThreadSlot&
   // Gather: per disk, in ascending partner id (pairs where it is j, then
   // its own row), then the intruder contacts. Wall disks too (their forces
   // are reported).
-  for (std::int32_t i = i0; i < i1; ++i) {
-    double sx = 0.0, sy = 0.0, st = 0.0;
-    for (std::int32_t q = is[i]; q < is[i + 1]; ++q) {
-      const std::int32_t pp = ip[q];
-      sx -= PFX[pp];
-      sy -= PFY[pp];
-      if constexpr (kRot) st += PFT[pp];
-    }
-    for (std::int32_t pp = rs[i]; pp < rs[i + 1]; ++pp) {
-      sx += PFX[pp];
-      sy += PFY[pp];
-      if constexpr (kRot) st += PFT[pp];
-    }
-    fx[i] = sx;
-    fy[i] = sy;
-    if constexpr (kRot) ST[i] = st;
-  }
+  if (padded_gather)
+    gather_padded<kRot>(i0, i1, list, gather_slots, PFX, PFY, PFT, fx.data(), fy.data(), ST);
+  else
+    gather_loops<kRot>(i0, i1, list, PFX, PFY, PFT, fx.data(), fy.data(), ST);
   // Then the intruder contacts, at the candidates only: elsewhere the sum
   // they add is +0.0, and adding +0.0 changes no sum (a gathered sum starts
   // at +0.0 and so is never -0.0). A disk listed by two intruders takes its
@@ -1285,6 +1450,15 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
     {
       if (share.size() != static_cast<std::size_t>(nt) + 1 || share.back() != n) compute_shares(nt);
       step_barrier.reset(nt);
+      // A team of another size may take the other gather (use_padded_gather).
+      padded_gather = use_padded_gather(nt);
+      if (padded_gather && !gather_slots.valid) {
+        gather_slots.pair.resize(static_cast<std::size_t>(n) * kGatherWidth);
+        gather_slots.partner.resize(static_cast<std::size_t>(n));
+        gather_slots.total.resize(static_cast<std::size_t>(n));
+        fill_gather_slots(0, n);
+        gather_slots.valid = true;
+      }
     }
     std::int32_t i0 = share[tid], i1 = share[tid + 1];            // rows
     std::int32_t d0 = disk_share[tid], d1 = disk_share[tid + 1];  // disks

@@ -154,8 +154,10 @@ constexpr std::uint64_t kGoldenHashFlowing = 0x25056798d2743664ULL;
 constexpr std::uint64_t kGoldenHashFlowingSignLaw = 0xe0910985a809df95ULL;
 
 std::uint64_t flowing_hash(int threads, std::int64_t steps,
-                           BottomFriction law = BottomFriction::Implicit, bool rotation = true) {
+                           BottomFriction law = BottomFriction::Implicit, bool rotation = true,
+                           int padded_gather_min_disks = DynamicsParams{}.padded_gather_min_disks) {
   DynamicsParams p;
+  p.padded_gather_min_disks = padded_gather_min_disks;
   p.drag_force = 6e-2;
   p.rotation = rotation;
   p.bottom_friction = law;
@@ -184,6 +186,13 @@ TEST(PaperScene, GoldenHashOfFlowingBedWithSignLawIsIndependentOfThreads) {
               static_cast<unsigned long long>(one));
   EXPECT_EQ(one, two);
   EXPECT_EQ(one, kGoldenHashFlowingSignLaw);
+}
+
+// The gather over fixed slots per disk, which the engine takes for large
+// systems only, on the paper scene: the same golden hashes.
+TEST(PaperScene, GoldenHashesHoldWithThePaddedGather) {
+  EXPECT_EQ(flowing_hash(2, 3000, BottomFriction::Implicit, true, 0), kGoldenHashFlowing);
+  EXPECT_EQ(flowing_hash(1, 3000, BottomFriction::NaiveSign, false, 0), kGoldenHashFlowingSignLaw);
 }
 
 TEST(PaperScene, DragRunResumesBitIdentically) {
