@@ -10,3 +10,5 @@ target_link_libraries(bench_lammps PRIVATE granudrag_dem granudrag_model Threads
 # Cost per particle-step and memory per particle against N (docs/performance.md).
 add_executable(bench_scaling bench_scaling.cpp)
 target_link_libraries(bench_scaling PRIVATE granudrag_dem granudrag_model)
+# The gather's loop exits against the branch predictor's capacity (docs/performance.md).
+add_executable(bench_gather bench_gather.cpp)

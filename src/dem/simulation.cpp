@@ -41,8 +41,10 @@
 //   C disk-disk pair forces of the row share (one per pair, into pair
 //     arrays)
 //   D intruder contacts of the row share's disks                   | barrier
-//   E per-disk gather in ascending partner id, then the second half kick,
-//     of the disk share; the last thread sums and moves the intruders
+//   E per-disk gather in ascending partner id (over the list, or over
+//     fixed slots per disk in a large system: gather_padded), then the
+//     second half kick, of the disk share; the last thread sums and moves
+//     the intruders
 // and none after E: the next A of a thread reads only the disks it kicked.
 // A thread thus reads another's data only across its band's edges: on two
 // cores a step's cost is set by how many cache lines cross between them.
