@@ -86,8 +86,8 @@ struct DynamicsParams {
   int contact_draw_min_steps = 15;  // a bed that would draw its contact list more often than
                                     // every this many steps runs the neighbour list itself
                                     // (>= 0; 0: always draw); never changes results, steps
-  int padded_gather_min_disks = 8192;  // a team whose threads have more disks than this each
-                                       // gathers the pair forces over fixed slots per disk
+  int padded_gather_min_disks = 8192;  // with more disks than this per thread (threads), the
+                                       // pair forces are gathered over fixed slots per disk
                                        // (>= 0; 0: always); never changes results, disks
   double intruder_skin = 1.0;          // Verlet skin of the intruder candidate lists, d
   double max_overlap_fraction =

@@ -389,7 +389,11 @@ struct GatherSlots {
   std::vector<std::int32_t> pair;     // n * kGatherWidth
   std::vector<std::uint8_t> partner;  // 0 ... kGatherWidth
   std::vector<std::uint8_t> total;
-  bool valid = false;  // filled for the present contact list
+  void resize(std::int32_t n) {
+    pair.resize(static_cast<std::size_t>(n) * kGatherWidth);
+    partner.resize(static_cast<std::size_t>(n));
+    total.resize(static_cast<std::size_t>(n));
+  }
 };
 
 // mask[c][k]: the sign bits of both lanes where slot k of a disk with c
@@ -455,7 +459,10 @@ struct Simulation::Impl {
   // the last stays +0.0 (the padding of gather_slots).
   std::vector<double> cand_xi, xi, pfx, pfy, pft;
   GatherSlots gather_slots;
-  bool padded_gather = false;                // gather_kick reads gather_slots (use_padded_gather)
+  // The gather reads gather_slots: more than padded_gather_min_disks disks
+  // per thread (set once; a smaller team than p.threads changes only the
+  // speed).
+  bool padded_gather = false;
   std::vector<std::int32_t> from_cand;       // slot in cand_list of each contact pair
   std::vector<double> xref, yref;            // positions when the contact list was drawn
   std::vector<double> xref_cand, yref_cand;  // positions when the candidate list was built
@@ -503,9 +510,6 @@ struct Simulation::Impl {
   void rebuild_disks();  // collective: candidate list, then the contact list
   void draw_contacts(bool fresh_candidates, double dmax);  // collective
   void fill_gather_slots(std::int32_t i0, std::int32_t i1);
-  bool use_padded_gather(int nt) const {
-    return static_cast<std::int64_t>(n) > static_cast<std::int64_t>(p.padded_gather_min_disks) * nt;
-  }
   double candidate_displacement() const;
   void choose_contact_skin();
   void compute_shares(int nt);
@@ -658,6 +662,8 @@ Simulation::Impl::Impl(const Scene& s, const DynamicsParams& prm, const State& s
   if (lx < 2.0 * min_cell)
     throw std::invalid_argument("dem: lx = " + num(lx) + " d is below twice the neighbour cutoff");
   slots.assign(threads, ThreadSlot{});
+  padded_gather =
+      static_cast<std::int64_t>(n) > static_cast<std::int64_t>(p.padded_gather_min_disks) * threads;
 
   // Lists at the current positions, then the stored springs.
   rebuild_disks();
@@ -735,7 +741,6 @@ void Simulation::Impl::draw_contacts(bool fresh_candidates, double dmax) {
       cand_xi[from_cand[q]] = xi[q];
   }
   filter_half_list(cand_list, cand_xi, arrays(), contact_skin_now, list, xi, from_cand, scratch);
-  const int nt = omp_get_num_threads();
 #pragma omp single
   {
     // The pair loop writes every pair before the gather reads it; the one
@@ -748,13 +753,7 @@ void Simulation::Impl::draw_contacts(bool fresh_candidates, double dmax) {
       pft.resize(np + 1);
       pft[np] = 0.0;
     }
-    padded_gather = use_padded_gather(nt);
-    gather_slots.valid = padded_gather;
-    if (padded_gather) {
-      gather_slots.pair.resize(static_cast<std::size_t>(n) * kGatherWidth);
-      gather_slots.partner.resize(static_cast<std::size_t>(n));
-      gather_slots.total.resize(static_cast<std::size_t>(n));
-    }
+    if (padded_gather) gather_slots.resize(n);
   }
   if (padded_gather) {
     // The slots of the static range of disks; the barrier at the end of the
@@ -1452,15 +1451,6 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
     {
       if (share.size() != static_cast<std::size_t>(nt) + 1 || share.back() != n) compute_shares(nt);
       step_barrier.reset(nt);
-      // A team of another size may take the other gather (use_padded_gather).
-      padded_gather = use_padded_gather(nt);
-      if (padded_gather && !gather_slots.valid) {
-        gather_slots.pair.resize(static_cast<std::size_t>(n) * kGatherWidth);
-        gather_slots.partner.resize(static_cast<std::size_t>(n));
-        gather_slots.total.resize(static_cast<std::size_t>(n));
-        fill_gather_slots(0, n);
-        gather_slots.valid = true;
-      }
     }
     std::int32_t i0 = share[tid], i1 = share[tid + 1];            // rows
     std::int32_t d0 = disk_share[tid], d1 = disk_share[tid + 1];  // disks
