@@ -1208,7 +1208,7 @@ int disk_pair_loop(std::int32_t q0, std::int32_t q1, const std::int32_t* __restr
 //   from disk to disk; the branch predictor learns the sequence of a few
 //   thousand disks from step to step (the list changes only at a draw), but
 //   not that of more, and then mispredicts at nearly every disk: about 10 ns
-//   per disk from a share of about 10000 disks on (docs/performance.md,
+//   more per disk beyond a share of about 12000 disks (docs/performance.md,
 //   "The gather of a large system").
 // * gather_padded reads the kGatherWidth slots of GatherSlots, with no
 //   branch but the rare one for a disk with more pairs. The (fx, fy) of a
