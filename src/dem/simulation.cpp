@@ -754,19 +754,17 @@ void Simulation::Impl::draw_contacts(bool fresh_candidates, double dmax) {
       pft[np] = 0.0;
     }
     if (padded_gather) gather_slots.resize(n);
-  }
-  if (padded_gather) {
-    // The slots of the static range of disks; the barrier at the end of the
-    // single below orders them before any gather.
-    const auto [r0, r1] = thread_rows(n);
-    fill_gather_slots(r0, r1);
-  }
-#pragma omp single
-  {
     xref = x;
     yref = y;
     disp_at_intruder_build += dmax;
     ++draws;
+  }
+  if (padded_gather) {
+    // The slots of the static range of disks. No barrier is needed after
+    // them: the gather comes after the step's second barrier (and in a
+    // call outside a team, after this one).
+    const auto [r0, r1] = thread_rows(n);
+    fill_gather_slots(r0, r1);
   }
 }
 
