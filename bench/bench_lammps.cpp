@@ -72,10 +72,12 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 struct Timing {
-  double seconds = 0.0;       // time-stepping loop only
-  double displacement = 0.0;  // mean intruder x displacement over the run, d
-  long long rebuilds = 0;     // neighbour-list rebuilds (ours)
-  long long draws = 0;        // contact-list draws (ours)
+  double seconds = 0.0;                 // time-stepping loop only
+  double displacement = 0.0;            // mean intruder x displacement over the run, d
+  long long rebuilds = 0;               // neighbour-list rebuilds (ours)
+  long long draws = 0;                  // contact-list draws (ours)
+  long long pairs = 0, near_pairs = 0;  // contact-list and near-list pairs at the end (ours)
+  long long far_contacts = 0;           // pair-steps of touching far pairs (ours)
 };
 
 // Pins the calling thread (and so the LAMMPS processes it starts, which
@@ -239,6 +241,9 @@ Timing run_granudrag(const Scene& scene, const DynamicsParams& p, const State& s
   t.displacement = 0.5 * (sim.intruder_x(0) + sim.intruder_x(1)) - x0;
   t.rebuilds = sim.neighbor_rebuilds();
   t.draws = sim.contact_list_draws();
+  t.pairs = sim.neighbor_pairs();
+  t.near_pairs = sim.near_pairs();
+  t.far_contacts = sim.far_pair_contacts();
   return t;
 }
 
@@ -256,8 +261,9 @@ int ours_only(const Scene& scene, const DynamicsParams& p, const State& start, l
     }
     std::printf(
         "%-18s best of %d: %.4g particle-steps/s, dx %.4f d, %lld list rebuilds, %lld contact "
-        "list draws\n",
-        friction ? "on (sign law)" : "off", repeats, best, t.displacement, t.rebuilds, t.draws);
+        "list draws, %lld contact pairs (%lld near), %lld far pair contacts\n",
+        friction ? "on (sign law)" : "off", repeats, best, t.displacement, t.rebuilds, t.draws,
+        t.pairs, t.near_pairs, t.far_contacts);
   }
   return 0;
 }

@@ -364,10 +364,175 @@ void filter_half_list(const HalfList& source, const std::vector<double>& source_
 #pragma omp barrier
 }
 
-void transfer_springs(const HalfList& old_list, const std::vector<double>& old_xi,
-                      const HalfList& new_list, std::vector<double>& new_xi, std::int32_t n) {
+// As filter_half_list, with two skins in the same passes: the kept pairs
+// within near_skin of touching form the near list (rows, owners, springs,
+// source slots and the transpose), the others the far block (rows, owners
+// and source slots; no transpose), and every source pair gets its slot
+// (slot_of_source).
+void split_half_list(const HalfList& source, const std::vector<double>& source_xi,
+                     const DiskArrays& d, double near_skin, double skin, HalfList& near,
+                     std::vector<double>& near_xi, std::vector<std::int32_t>& near_from,
+                     HalfList& far, std::vector<std::int32_t>& far_from,
+                     std::vector<std::int32_t>& slot_of_source, ListScratch& scratch) {
+  const int nt = omp_get_num_threads();
+  const int tid = omp_get_thread_num();
+  const std::int32_t n = d.n;
+  const auto [i0, i1] = thread_rows(n);
 #pragma omp single
-  new_xi.assign(new_list.nbr.size(), 0.0);
+  {
+    if (static_cast<int>(scratch.threads.size()) < nt) scratch.threads.resize(nt);
+    slot_of_source.resize(source.pairs());
+    near.row_start.resize(static_cast<std::size_t>(n) + 1);
+    near.in_start.resize(static_cast<std::size_t>(n) + 1);
+    far.row_start.resize(static_cast<std::size_t>(n) + 1);
+  }
+  ListScratch::PerThread& mine = scratch.threads[tid];
+  const std::int32_t s0 = source.row_start[i0], s1 = source.row_start[i1];
+  const std::int32_t k0 = source.in_start[i0], k1 = source.in_start[i1];
+  const auto span = static_cast<std::size_t>(std::max(s1 - s0, k1 - k0)) + 1;
+  if (mine.near.size() < span) mine.near.resize(span);
+  if (mine.before.size() < span) mine.before.resize(span);
+  if (mine.far.size() < span) mine.far.resize(span);
+  if (mine.before_far.size() < span) mine.before_far.resize(span);
+  {
+    const std::int32_t* __restrict const own = source.owner.data();
+    const std::int32_t* __restrict const nbr = source.nbr.data();
+    const double* __restrict const x = d.x;
+    const double* __restrict const y = d.y;
+    const double* __restrict const r = d.radius;
+    std::int32_t* __restrict const is_near = mine.near.data() - s0;
+    std::int32_t* __restrict const is_far = mine.far.data() - s0;
+    const double lx = d.lx, half_lx = 0.5 * d.lx;
+    for (std::int32_t q = s0; q < s1; ++q) {
+      const std::int32_t i = own[q], j = nbr[q];
+      const double dx = minimum_image(x[i] - x[j], lx, half_lx);
+      const double dy = y[i] - y[j];
+      const double d2 = dx * dx + dy * dy;
+      const double rc = r[i] + r[j];
+      const double cut = rc + skin, cut_near = rc + near_skin;
+      const std::int32_t kept = d2 < cut * cut ? 1 : 0;
+      const std::int32_t close = d2 < cut_near * cut_near ? kept : 0;
+      is_near[q] = close;
+      is_far[q] = kept - close;
+    }
+    std::int32_t* __restrict const before = mine.before.data() - s0;
+    std::int32_t* __restrict const before_far = mine.before_far.data() - s0;
+    std::int32_t kept = 0, kept_far = 0;
+    for (std::int32_t q = s0; q < s1; ++q) {
+      before[q] = kept;
+      before_far[q] = kept_far;
+      kept += is_near[q];
+      kept_far += is_far[q];
+    }
+    before[s1] = kept;
+    before_far[s1] = kept_far;
+    mine.kept = kept;
+    mine.kept_far = kept_far;
+  }
+#pragma omp barrier
+  std::int64_t offset = 0, far_offset = 0, total = 0, far_total = 0;
+  for (int t = 0; t < nt; ++t) {
+    if (t < tid) {
+      offset += scratch.threads[t].kept;
+      far_offset += scratch.threads[t].kept_far;
+    }
+    total += scratch.threads[t].kept;
+    far_total += scratch.threads[t].kept_far;
+  }
+#pragma omp single
+  {
+    const auto np = static_cast<std::size_t>(total), nf = static_cast<std::size_t>(far_total);
+    near.nbr.resize(np);
+    near.owner.resize(np);
+    near.in_pair.resize(np);
+    near_from.resize(np);
+    near_xi.resize(np);
+    near.row_start[n] = static_cast<std::int32_t>(total);
+    far.nbr.resize(nf);
+    far.owner.resize(nf);
+    far_from.resize(nf);
+    far.row_start[n] = static_cast<std::int32_t>(far_total);
+  }
+  {
+    const std::int32_t* const is_near = mine.near.data() - s0;
+    const std::int32_t* const is_far = mine.far.data() - s0;
+    const std::int32_t* const before = mine.before.data() - s0;
+    const std::int32_t* const before_far = mine.before_far.data() - s0;
+    for (std::int32_t i = i0; i < i1; ++i) {
+      near.row_start[i] = static_cast<std::int32_t>(offset + before[source.row_start[i]]);
+      far.row_start[i] = static_cast<std::int32_t>(far_offset + before_far[source.row_start[i]]);
+    }
+    // Each block written as filter_half_list writes its list: every pair
+    // up to the block's last one at the next free slot.
+    std::int32_t last = s1;
+    while (last > s0 && !is_near[last - 1]) --last;
+    auto e = static_cast<std::int32_t>(offset);
+    for (std::int32_t q = s0; q < last; ++q) {
+      near.nbr[e] = source.nbr[q];
+      near.owner[e] = source.owner[q];
+      near_from[e] = q;
+      near_xi[e] = source_xi[q];
+      e += is_near[q];
+    }
+    last = s1;
+    while (last > s0 && !is_far[last - 1]) --last;
+    auto k = static_cast<std::int32_t>(far_offset);
+    for (std::int32_t q = s0; q < last; ++q) {
+      far.nbr[k] = source.nbr[q];
+      far.owner[k] = source.owner[q];
+      far_from[k] = q;
+      k += is_far[q];
+    }
+    // Slots: near e, far total + k, dropped the slot after both blocks.
+    const auto far_base = static_cast<std::int32_t>(total);
+    const auto none = static_cast<std::int32_t>(total + far_total);
+    std::int32_t* const slot = slot_of_source.data();
+    for (std::int32_t q = s0; q < s1; ++q) {
+      const std::int32_t at_near = static_cast<std::int32_t>(offset) + before[q];
+      const std::int32_t at_far = far_base + static_cast<std::int32_t>(far_offset) + before_far[q];
+      slot[q] = is_near[q] ? at_near : (is_far[q] ? at_far : none);
+    }
+  }
+#pragma omp barrier
+  // The near list's transpose, for partners j of the same static range.
+  const auto near_total = static_cast<std::int32_t>(total);
+  {
+    const std::int32_t* const slot = slot_of_source.data();
+    std::int32_t* const before = mine.before.data() - k0;
+    std::int32_t kept_in = 0;
+    for (std::int32_t a = k0; a < k1; ++a) {
+      before[a] = kept_in;
+      kept_in += slot[source.in_pair[a]] < near_total ? 1 : 0;
+    }
+    before[k1] = kept_in;
+    mine.kept_in = kept_in;
+  }
+#pragma omp barrier
+  {
+    std::int64_t in_offset = 0;
+    for (int t = 0; t < tid; ++t) in_offset += scratch.threads[t].kept_in;
+    const std::int32_t* const slot = slot_of_source.data();
+    const std::int32_t* const before = mine.before.data() - k0;
+    for (std::int32_t j = i0; j < i1; ++j)
+      near.in_start[j] = static_cast<std::int32_t>(in_offset + before[source.in_start[j]]);
+    if (i1 == n) near.in_start[n] = near_total;
+    std::int32_t last = k1;
+    while (last > k0 && slot[source.in_pair[last - 1]] >= near_total) --last;
+    auto at = static_cast<std::int32_t>(in_offset);
+    for (std::int32_t a = k0; a < last; ++a) {
+      const std::int32_t e = slot[source.in_pair[a]];
+      near.in_pair[at] = e;
+      at += e < near_total ? 1 : 0;
+    }
+  }
+#pragma omp barrier
+}
+
+void transfer_springs(const HalfList& old_list, const std::vector<double>& old_xi,
+                      const HalfList& new_list, std::vector<double>& new_xi, std::int32_t n,
+                      bool add) {
+#pragma omp single
+  if (!add) new_xi.assign(new_list.nbr.size(), 0.0);
   if (old_list.row_start.size() != static_cast<std::size_t>(n) + 1)
     return;  // no previous list (barrier above)
 #pragma omp for schedule(static)

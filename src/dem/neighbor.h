@@ -113,6 +113,9 @@ struct ListScratch {
     // totals.
     std::vector<std::int32_t> near, before;
     std::int64_t kept = 0, kept_in = 0;
+    // split_half_list: the same for the far block.
+    std::vector<std::int32_t> far, before_far;
+    std::int64_t kept_far = 0;
   };
   std::vector<PerThread> threads;
   std::vector<std::int32_t> to_out;  // filter_half_list: slot of each source pair, or -1
@@ -144,13 +147,31 @@ void filter_half_list(const HalfList& source, const std::vector<double>& source_
                       const DiskArrays& d, double skin, HalfList& out, std::vector<double>& out_xi,
                       std::vector<std::int32_t>& from_source, ListScratch& scratch);
 
+// Both lists of the pair loop from `source` in one pass: the near list, the
+// pairs with |r_i - r_j| < r_i + r_j + near_skin now (as filter_half_list
+// with that skin: rows, owners, transpose, springs near_xi from source_xi
+// and source slots near_from), and the far block, the other pairs within
+// `skin` (far: rows, owners, nbr and source slots far_from; no transpose).
+// slot_of_source[q] is the slot of source pair q: e < P_near in the near
+// list, P_near + k for far pair k, or P_near + P_far when dropped.
+// Collective, the same for any number of threads; the outputs are written
+// only after the call's first barrier.
+void split_half_list(const HalfList& source, const std::vector<double>& source_xi,
+                     const DiskArrays& d, double near_skin, double skin, HalfList& near,
+                     std::vector<double>& near_xi, std::vector<std::int32_t>& near_from,
+                     HalfList& far, std::vector<std::int32_t>& far_from,
+                     std::vector<std::int32_t>& slot_of_source, ListScratch& scratch);
+
 // The static range of rows [first, second) of the calling thread in
 // build_half_list and filter_half_list (all rows outside a team).
 std::pair<std::int32_t, std::int32_t> thread_rows(std::int32_t n);
 
-// Copies the tangential springs of pairs present in both lists (rows sorted).
+// Copies the tangential springs of pairs present in both lists (rows sorted;
+// old_list needs no transpose) into new_xi, which is first zeroed unless
+// `add` (a second old list with other pairs).
 void transfer_springs(const HalfList& old_list, const std::vector<double>& old_xi,
-                      const HalfList& new_list, std::vector<double>& new_xi, std::int32_t n);
+                      const HalfList& new_list, std::vector<double>& new_xi, std::int32_t n,
+                      bool add = false);
 
 // Disks j with |r_j - c| < big_radius + r_j + skin around the centre c,
 // ascending id. Serial.

@@ -371,6 +371,10 @@ struct alignas(64) ThreadSlot {
   double busy_rows = 0.0, busy_disks = 0.0;
   double done_rows = 0.0, done_disks = 0.0;
   std::int64_t timed_steps = 0;
+  // Far pairs (slots of the far block) found touching in this step's pair
+  // forces, for the gather.
+  std::vector<std::int32_t> far_touching;
+  std::int64_t far_contacts = 0;  // their number, summed over the steps
 };
 
 constexpr int kErrNone = 0;
@@ -454,10 +458,28 @@ struct Simulation::Impl {
   // and the contact list drawn from it (skin contact_skin), over which the
   // pair loop and the gather run; the springs live in the contact list.
   CellGrid grid;
-  HalfList cand_list, list;
-  // The pair forces on the owner i of each contact pair, pairs() + 1 long:
-  // the last stays +0.0 (the padding of gather_slots).
-  std::vector<double> cand_xi, xi, pfx, pfy, pft;
+  HalfList cand_list;
+  std::vector<double> cand_xi;  // the springs in candidate slots, through a draw or a build
+  // The contact list (the candidate pairs within contact_skin of touching
+  // at its draw) in two blocks, both drawn by split_half_list: the near
+  // list, the pairs within touch_skin of touching, over which the pair loop
+  // and the gather run, with their springs; and the far block, the others,
+  // open at the draw, tested for contact every step and evaluated only when
+  // touching (far_live: touching at the last test, so that its spring and
+  // forces may be nonzero). near_from and far_from: their candidate slots;
+  // cand_slot: each candidate pair's slot in the pair-force arrays.
+  HalfList near, far;
+  std::vector<double> near_xi, far_xi;
+  std::vector<std::int32_t> near_from, far_from, cand_slot;
+  // far_hit: scratch of the test (int32, so that its loop runs at the
+  // width of the indices).
+  std::vector<std::int32_t> far_live, far_hit;
+  std::int32_t near_pairs = 0, far_pairs = 0;
+  // The pair forces on the owner i of each pair: near pairs at [0,
+  // near_pairs), far ones after them, and one more that stays +0.0 (the
+  // padding of gather_slots, and the slot of a candidate pair out of the
+  // contact list).
+  std::vector<double> pfx, pfy, pft;
   GatherSlots gather_slots;
   // The gather reads gather_slots: more than padded_gather_min_disks disks
   // per thread (set once; a smaller team than p.threads changes only the
@@ -510,6 +532,12 @@ struct Simulation::Impl {
   void rebuild_disks();  // collective: candidate list, then the contact list
   void draw_contacts(bool fresh_candidates, double dmax);  // collective
   void fill_gather_slots(std::int32_t i0, std::int32_t i1);
+  // The spring of candidate pair q (zero out of the contact list).
+  double spring(std::int32_t q) const {
+    const std::int32_t e = cand_slot[q];
+    return e < near_pairs ? near_xi[e]
+                          : (e < near_pairs + far_pairs ? far_xi[e - near_pairs] : 0.0);
+  }
   double candidate_displacement() const;
   void choose_contact_skin();
   void compute_shares(int nt);
@@ -517,10 +545,17 @@ struct Simulation::Impl {
   template <bool kRot>
   void pair_forces(std::int32_t i0, std::int32_t i1, ThreadSlot& slot);  // rows [i0, i1)
   template <bool kRot>
+  int far_pair_forces(std::int32_t k0, std::int32_t k1, ThreadSlot& slot);  // the overlap flag
+  template <bool kRot>
+  void gather_all_pairs(std::int32_t i);
+  template <bool kRot>
   int intruder_contacts(std::int32_t i0, std::int32_t i1);  // returns the overlap flag
   void intruder_totals();
+  // team: the slots of the threads whose pair forces this gathers
+  // (their far_touching).
   template <bool kRot>
-  void gather_kick(std::int32_t i0, std::int32_t i1, ThreadSlot& slot);
+  void gather_kick(std::int32_t i0, std::int32_t i1, ThreadSlot& slot, const ThreadSlot* team,
+                   int team_size);
   void intruder_kick();
   void advance(std::int64_t steps);
   template <bool kRot>
@@ -549,6 +584,9 @@ Simulation::Impl::Impl(const Scene& s, const DynamicsParams& prm, const State& s
   if (p.contact_draw_min_steps < 0)
     throw std::invalid_argument("dem: contact_draw_min_steps = " +
                                 std::to_string(p.contact_draw_min_steps) + " must be >= 0");
+  if (!(p.touch_skin >= 0) || !std::isfinite(p.touch_skin))
+    throw std::invalid_argument("dem: touch_skin = " + num(p.touch_skin) +
+                                " d must be finite and >= 0");
   if (p.padded_gather_min_disks < 0)
     throw std::invalid_argument("dem: padded_gather_min_disks = " +
                                 std::to_string(p.padded_gather_min_disks) + " must be >= 0");
@@ -676,11 +714,18 @@ void Simulation::Impl::restore_springs(const std::vector<TangentialSpring>& spri
   for (const TangentialSpring& c : springs) {
     bool placed = false;
     if (c.j < n) {
-      const auto b = list.nbr.begin() + list.row_start[c.i],
-                 e = list.nbr.begin() + list.row_start[c.i + 1];
+      const auto b = cand_list.nbr.begin() + cand_list.row_start[c.i],
+                 e = cand_list.nbr.begin() + cand_list.row_start[c.i + 1];
       const auto it = std::lower_bound(b, e, static_cast<std::int32_t>(c.j));
-      if (it != e && *it == c.j) {
-        xi[it - list.nbr.begin()] = c.xi;
+      const std::int32_t slot =
+          it != e && *it == c.j ? cand_slot[it - cand_list.nbr.begin()] : near_pairs + far_pairs;
+      if (slot < near_pairs) {
+        near_xi[slot] = c.xi;
+        placed = true;
+      } else if (slot < near_pairs + far_pairs) {
+        // A far pair's spring is reset at its next test if it is open.
+        far_xi[slot - near_pairs] = c.xi;
+        if (c.xi != 0.0) far_live[slot - near_pairs] = 1;
         placed = true;
       }
     } else if (c.j < n + ni && c.i < n) {
@@ -706,7 +751,8 @@ void Simulation::Impl::rebuild_disks() {
 #pragma omp single
   grid.bin(x.data(), y.data(), n);
   build_half_list(grid, arrays(), p.neighbor_skin, cand_list, scratch);
-  transfer_springs(list, xi, cand_list, cand_xi, n);
+  transfer_springs(near, near_xi, cand_list, cand_xi, n);
+  transfer_springs(far, far_xi, cand_list, cand_xi, n, true);
 #pragma omp single
   {
     xref_cand = x;
@@ -722,36 +768,47 @@ void Simulation::Impl::rebuild_disks() {
   compute_shares(omp_get_num_threads());
 }
 
-// The contact list: the candidate pairs within contact_skin of touching.
-// Unless the candidate list was just built (and holds the springs), the
-// springs of the present contact list first go back to their candidate
-// slots, all others zero: a pair out of the contact list is open and its
-// spring zero. Each thread does the rows of filter_half_list's static range,
-// so no barrier is needed between the two, and the new list is written over
-// the old one (still in cache from the last step's pair loop), which
-// filter_half_list writes only after its first barrier. dmax: the largest displacement
-// since the last draw, added to the intruder lists' bound (the reference
-// positions move to the present ones).
+// The contact list, near list and far block (split_half_list), from the
+// candidate list. Unless the candidate list was just built (and holds the
+// springs), the springs first go back to their candidate slots, all others
+// zero: a pair out of the contact list is open and its spring zero. Each
+// thread does the rows of split_half_list's static range, so no barrier is
+// needed between the two, and the new lists are written over the old ones,
+// which split_half_list writes only after its first barrier. A far pair is
+// open at the draw (beyond touch_skin of touching), so its spring and
+// forces start at zero, as the pair loop would make them at this step.
+// dmax: the largest displacement since the last draw, added to the
+// intruder lists' bound (the reference positions move to the present ones).
 void Simulation::Impl::draw_contacts(bool fresh_candidates, double dmax) {
+  const auto [r0, r1] = thread_rows(n);
   if (!fresh_candidates) {
-    const auto [r0, r1] = thread_rows(n);
     std::fill(cand_xi.begin() + cand_list.row_start[r0], cand_xi.begin() + cand_list.row_start[r1],
               0.0);
-    for (std::int32_t q = list.row_start[r0]; q < list.row_start[r1]; ++q)
-      cand_xi[from_cand[q]] = xi[q];
+    for (std::int32_t e = near.row_start[r0]; e < near.row_start[r1]; ++e)
+      cand_xi[near_from[e]] = near_xi[e];
+    for (std::int32_t k = far.row_start[r0]; k < far.row_start[r1]; ++k)
+      cand_xi[far_from[k]] = far_xi[k];
   }
-  filter_half_list(cand_list, cand_xi, arrays(), contact_skin_now, list, xi, from_cand, scratch);
+  split_half_list(cand_list, cand_xi, arrays(), p.touch_skin, contact_skin_now, near, near_xi,
+                  near_from, far, far_from, cand_slot, scratch);
 #pragma omp single
   {
-    // The pair loop writes every pair before the gather reads it; the one
-    // after them stays +0.0 (the gather's padding).
-    const std::size_t np = list.pairs();
-    pfx.resize(np + 1);
-    pfy.resize(np + 1);
-    pfx[np] = pfy[np] = 0.0;
+    near_pairs = static_cast<std::int32_t>(near.pairs());
+    far_pairs = static_cast<std::int32_t>(far.pairs());
+    const auto nf = static_cast<std::size_t>(far_pairs);
+    far_xi.assign(nf, 0.0);
+    far_live.assign(nf, 0);
+    far_hit.resize(nf);
+    // The pair loop writes every near pair before the gather reads it; the
+    // far ones and the one after them (the gather's padding) are +0.0.
+    const auto np = static_cast<std::size_t>(near_pairs);
+    pfx.resize(np + nf + 1);
+    pfy.resize(np + nf + 1);
+    std::fill(pfx.begin() + near_pairs, pfx.end(), 0.0);
+    std::fill(pfy.begin() + near_pairs, pfy.end(), 0.0);
     if (p.rotation) {
-      pft.resize(np + 1);
-      pft[np] = 0.0;
+      pft.resize(np + nf + 1);
+      std::fill(pft.begin() + near_pairs, pft.end(), 0.0);
     }
     if (padded_gather) gather_slots.resize(n);
     xref = x;
@@ -763,7 +820,6 @@ void Simulation::Impl::draw_contacts(bool fresh_candidates, double dmax) {
     // The slots of the static range of disks. No barrier is needed after
     // them: the gather comes after the step's second barrier (and in a
     // call outside a team, after this one).
-    const auto [r0, r1] = thread_rows(n);
     fill_gather_slots(r0, r1);
   }
 }
@@ -774,13 +830,13 @@ void Simulation::Impl::draw_contacts(bool fresh_candidates, double dmax) {
 // vary from disk to disk, and branches on them would mispredict as the
 // gather's loops did.
 void Simulation::Impl::fill_gather_slots(std::int32_t i0, std::int32_t i1) {
-  const std::int32_t* const rs = list.row_start.data();
-  const std::int32_t* const is = list.in_start.data();
+  const std::int32_t* const rs = near.row_start.data();
+  const std::int32_t* const is = near.in_start.data();
   static constexpr std::int32_t kNoPairs[1] = {0};
-  const std::int32_t* const ip = list.in_pair.empty() ? kNoPairs : list.in_pair.data();
-  const auto padding = static_cast<std::int32_t>(list.pairs());
+  const std::int32_t* const ip = near.in_pair.empty() ? kNoPairs : near.in_pair.data();
+  const std::int32_t padding = near_pairs + far_pairs;
   const auto last_in =
-      std::max<std::int32_t>(static_cast<std::int32_t>(list.in_pair.size()) - 1, 0);
+      std::max<std::int32_t>(static_cast<std::int32_t>(near.in_pair.size()) - 1, 0);
   std::int32_t* const slot = gather_slots.pair.data();
   std::uint8_t* const partner = gather_slots.partner.data();
   std::uint8_t* const total = gather_slots.total.data();
@@ -927,7 +983,7 @@ std::vector<double> share_weights(int nt, Timing& timing, const std::vector<doub
 // by whichever thread.
 void Simulation::Impl::compute_shares(int nt) {
   constexpr std::int64_t kDiskWork = 2;
-  if (nt == 1 || list.row_start.size() != static_cast<std::size_t>(n) + 1) {
+  if (nt == 1 || near.row_start.size() != static_cast<std::size_t>(n) + 1) {
     share.assign(static_cast<std::size_t>(nt) + 1, n);
     share[0] = 0;
     disk_share = share;
@@ -952,11 +1008,13 @@ void Simulation::Impl::compute_shares(int nt) {
     sl.busy_rows = sl.busy_disks = sl.done_rows = sl.done_disks = 0.0;
     sl.timed_steps = 0;
   }
-  const std::int32_t* rs = list.row_start.data();
-  const std::int32_t* is = list.in_start.data();
+  const std::int32_t* rs = near.row_start.data();
+  const std::int32_t* is = near.in_start.data();
+  const std::int32_t* fs = far.row_start.data();
   cut_shares(
       n, nt, share_weights(nt, row_timing, done_rows, busy_rows, measured),
-      [&](std::int32_t i) -> std::int64_t { return rs[i + 1] - rs[i]; }, share, row_timing.work);
+      [&](std::int32_t i) -> std::int64_t { return rs[i + 1] - rs[i] + fs[i + 1] - fs[i]; }, share,
+      row_timing.work);
   cut_shares(
       n, nt, share_weights(nt, disk_timing, done_disks, busy_disks, measured),
       [&](std::int32_t i) -> std::int64_t {
@@ -1282,16 +1340,103 @@ void gather_padded(std::int32_t i0, std::int32_t i1, const HalfList& list, const
   }
 }
 
-// The pairs of rows [i0, i1), the disks of the calling thread's share. Each
-// pair's result does not depend on who computes it.
+// Whether disks i and j touch: the test of evaluate_pair, on the same
+// operands in the same order.
+[[gnu::always_inline]] inline bool disks_touch(std::int32_t i, std::int32_t j,
+                                               const double* __restrict X,
+                                               const double* __restrict Y,
+                                               const double* __restrict R, const double box,
+                                               const double half_box) {
+  const double dx = minimum_image(X[i] - X[j], box, half_box), dy = Y[i] - Y[j];
+  const double rc = R[i] + R[j];
+  return dx * dx + dy * dy < rc * rc;
+}
+
+// hit[k] for the far pairs of slots [k0, k1): 1 where the pair touches or
+// touched at the last test (live), else 0; returns whether any is 1
+// (nearly never). A flat pass over three operands per disk and no branch
+// (the x86-64-v3 build vectorises it).
+std::int32_t test_far_pairs(std::int32_t k0, std::int32_t k1, const std::int32_t* __restrict own,
+                            const std::int32_t* __restrict nb, const std::int32_t* __restrict live,
+                            std::int32_t* __restrict hit, const double* __restrict X,
+                            const double* __restrict Y, const double* __restrict R,
+                            const double box, const double half_box) {
+  std::int32_t any = 0;
+  for (std::int32_t k = k0; k < k1; ++k) {
+    const std::int32_t h =
+        static_cast<std::int32_t>(disks_touch(own[k], nb[k], X, Y, R, box, half_box)) | live[k];
+    hit[k] = h;
+    any |= h;
+  }
+  return any;
+}
+
+// The pairs of rows [i0, i1), the disks of the calling thread's share: the
+// near list's over the flat pair loop, then the far block's. Each pair's
+// result does not depend on who computes it.
 template <bool kRot>
 void Simulation::Impl::pair_forces(std::int32_t i0, std::int32_t i1, ThreadSlot& slot) {
-  const std::int32_t q0 = list.row_start[i0], q1 = list.row_start[i1];
+  const std::int32_t q0 = near.row_start[i0], q1 = near.row_start[i1];
   slot.overlap_flag = disk_pair_loop<kRot>(
-      q0, q1, list.owner.data(), list.nbr.data(), x.data(), y.data(), radius.data(), vpx.data(),
+      q0, q1, near.owner.data(), near.nbr.data(), x.data(), y.data(), radius.data(), vpx.data(),
       vpy.data(), vhx.data(), vhy.data(), kRot ? omp.data() : nullptr, kRot ? omh.data() : nullptr,
-      xi.data(), pfx.data(), pfy.data(), kRot ? pft.data() : nullptr, law, lx, half_lx, dt,
+      near_xi.data(), pfx.data(), pfy.data(), kRot ? pft.data() : nullptr, law, lx, half_lx, dt,
       overlap_limit);
+  slot.overlap_flag |= far_pair_forces<kRot>(far.row_start[i0], far.row_start[i1], slot);
+}
+
+// The far pairs of slots [k0, k1). Open at the draw, nearly all stay open
+// until the next one, with zero spring and forces (as the pair loop would
+// leave them): a pass tests them all, and only where one touches, or
+// touched at the last test, are they evaluated one by one by the pair loop
+// itself (the same arithmetic: an open pair's spring and forces become
+// zero). The touching ones are noted for the gather (gather_all_pairs).
+template <bool kRot>
+int Simulation::Impl::far_pair_forces(std::int32_t k0, std::int32_t k1, ThreadSlot& slot) {
+  slot.far_touching.clear();
+  if (k0 >= k1 || !test_far_pairs(k0, k1, far.owner.data(), far.nbr.data(), far_live.data(),
+                                  far_hit.data(), x.data(), y.data(), radius.data(), lx, half_lx))
+    return 0;
+  int flag = 0;
+  for (std::int32_t k = k0; k < k1; ++k) {
+    if (!far_hit[k]) continue;
+    const bool touching =
+        disks_touch(far.owner[k], far.nbr[k], x.data(), y.data(), radius.data(), lx, half_lx);
+    flag |= disk_pair_loop<kRot>(k, k + 1, far.owner.data(), far.nbr.data(), x.data(), y.data(),
+                                 radius.data(), vpx.data(), vpy.data(), vhx.data(), vhy.data(),
+                                 kRot ? omp.data() : nullptr, kRot ? omh.data() : nullptr,
+                                 far_xi.data(), pfx.data() + near_pairs, pfy.data() + near_pairs,
+                                 kRot ? pft.data() + near_pairs : nullptr, law, lx, half_lx, dt,
+                                 overlap_limit);
+    far_live[k] = touching ? 1 : 0;
+    if (touching) slot.far_touching.push_back(k);
+  }
+  slot.far_contacts += static_cast<std::int64_t>(slot.far_touching.size());
+  return flag;
+}
+
+// The gathered pair forces of disk i over every pair of the contact list,
+// near and far, in the gather's order: for a disk with a touching far
+// pair, whose sum the near list's gather lacks (every other far pair adds
+// +0.0, which changes no sum).
+template <bool kRot>
+void Simulation::Impl::gather_all_pairs(std::int32_t i) {
+  double sx = 0.0, sy = 0.0, t = 0.0;
+  for (std::int32_t a = cand_list.in_start[i]; a < cand_list.in_start[i + 1]; ++a) {
+    const std::int32_t e = cand_slot[cand_list.in_pair[a]];
+    sx -= pfx[e];
+    sy -= pfy[e];
+    if constexpr (kRot) t += pft[e];
+  }
+  for (std::int32_t q = cand_list.row_start[i]; q < cand_list.row_start[i + 1]; ++q) {
+    const std::int32_t e = cand_slot[q];
+    sx += pfx[e];
+    sy += pfy[e];
+    if constexpr (kRot) t += pft[e];
+  }
+  fx[i] = sx;
+  fy[i] = sy;
+  if constexpr (kRot) spin_sum[i] = t;
 }
 
 // The intruder contacts of the disks [i0, i1) (a thread's share: the
@@ -1361,7 +1506,8 @@ void Simulation::Impl::intruder_totals() {
 }
 
 template <bool kRot>
-void Simulation::Impl::gather_kick(std::int32_t i0, std::int32_t i1, ThreadSlot& slot) {
+void Simulation::Impl::gather_kick(std::int32_t i0, std::int32_t i1, ThreadSlot& slot,
+                                   const ThreadSlot* team, int team_size) {
   const double* PFX = pfx.data();
   const double* PFY = pfy.data();
   const double* PFT = kRot ? pft.data() : nullptr;
@@ -1370,9 +1516,14 @@ void Simulation::Impl::gather_kick(std::int32_t i0, std::int32_t i1, ThreadSlot&
   // its own row), then the intruder contacts. Wall disks too (their forces
   // are reported).
   if (padded_gather)
-    gather_padded<kRot>(i0, i1, list, gather_slots, PFX, PFY, PFT, fx.data(), fy.data(), ST);
+    gather_padded<kRot>(i0, i1, near, gather_slots, PFX, PFY, PFT, fx.data(), fy.data(), ST);
   else
-    gather_loops<kRot>(i0, i1, list, PFX, PFY, PFT, fx.data(), fy.data(), ST);
+    gather_loops<kRot>(i0, i1, near, PFX, PFY, PFT, fx.data(), fy.data(), ST);
+  // The disks of touching far pairs again, over all their pairs.
+  for (int t = 0; t < team_size; ++t)
+    for (const std::int32_t k : team[t].far_touching)
+      for (const std::int32_t d : {far.owner[k], far.nbr[k]})
+        if (d >= i0 && d < i1) gather_all_pairs<kRot>(d);
   // Then the intruder contacts, at the candidates only: elsewhere the sum
   // they add is +0.0, and adding +0.0 changes no sum (a gathered sum starts
   // at +0.0 and so is never -0.0). A disk listed by two intruders takes its
@@ -1531,7 +1682,7 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
       }
       // E: gather + kick.
       if (timed) t_phase = std::chrono::steady_clock::now();
-      gather_kick<kRot>(d0, d1, slot);
+      gather_kick<kRot>(d0, d1, slot, slots.data(), nt);
       if (tid == nt - 1) {
         intruder_totals();
         intruder_kick();
@@ -1574,8 +1725,8 @@ void Simulation::Impl::diagnose(std::int64_t at_step) const {
             "mobile disk crossed the wall line y = " + num(y[i] > 0 ? half_ly : -half_ly) +
                 " (y = " + num(y[i]) + " d)");
   for (std::int32_t i = 0; i < n; ++i) {
-    for (std::int32_t q = list.row_start[i]; q < list.row_start[i + 1]; ++q) {
-      const std::int32_t j = list.nbr[q];
+    for (std::int32_t q = cand_list.row_start[i]; q < cand_list.row_start[i + 1]; ++q) {
+      const std::int32_t j = cand_list.nbr[q];
       const double dx = minimum_image(x[i] - x[j], lx, half_lx), dy = y[i] - y[j];
       const double ov = radius[i] + radius[j] - std::sqrt(dx * dx + dy * dy);
       const double dmin = 2.0 * std::min(radius[i], radius[j]);
@@ -1624,7 +1775,7 @@ void Simulation::Impl::initial_forces() {
     intruder_totals();
     // Gather without kicking: reuse gather_kick on a copy of the velocities.
     std::vector<double> keep_vx = vx, keep_vy = vy, keep_om = omega;
-    gather_kick<kRot>(0, n, slot);
+    gather_kick<kRot>(0, n, slot, &slot, 1);
     vx = keep_vx;
     vy = keep_vy;
     if constexpr (kRot) omega = keep_om;
@@ -1722,12 +1873,22 @@ double Simulation::intruder_fy(int k) const {
   return impl_->ify.at(k);
 }
 std::int64_t Simulation::neighbor_pairs() const {
-  return static_cast<std::int64_t>(impl_->list.pairs());
+  return static_cast<std::int64_t>(impl_->near_pairs) + impl_->far_pairs;
 }
 
 std::int64_t Simulation::candidate_pairs() const {
   return static_cast<std::int64_t>(impl_->cand_list.pairs());
 }
+std::int64_t Simulation::near_pairs() const {
+  return impl_->near_pairs;
+}
+
+std::int64_t Simulation::far_pair_contacts() const {
+  std::int64_t total = 0;
+  for (const auto& sl : impl_->slots) total += sl.far_contacts;
+  return total;
+}
+
 std::int64_t Simulation::contact_list_draws() const {
   return impl_->draws;
 }
@@ -1815,8 +1976,8 @@ State Simulation::state() const {
   }
   s.intruder_image = m.iimage;
   for (std::int32_t i = 0; i < m.n; ++i)
-    for (std::int32_t q = m.list.row_start[i]; q < m.list.row_start[i + 1]; ++q)
-      if (m.xi[q] != 0.0) s.springs.push_back({i, m.list.nbr[q], m.xi[q]});
+    for (std::int32_t q = m.cand_list.row_start[i]; q < m.cand_list.row_start[i + 1]; ++q)
+      if (m.spring(q) != 0.0) s.springs.push_back({i, m.cand_list.nbr[q], m.spring(q)});
   for (int k = 0; k < m.ni; ++k)
     for (std::size_t q = 0; q < m.ic[k].cand.size(); ++q)
       if (m.ic[k].xi[q] != 0.0) s.springs.push_back({m.ic[k].cand[q], m.n + k, m.ic[k].xi[q]});
@@ -1845,15 +2006,17 @@ std::vector<ContactRecord> Simulation::contacts() const {
     c.sliding = std::fabs(c.ft) >= m.law.mu * std::max(c.fn, 0.0) * (1.0 - 1e-9);
   };
   for (std::int32_t i = 0; i < m.n; ++i) {
-    for (std::int32_t q = m.list.row_start[i]; q < m.list.row_start[i + 1]; ++q) {
-      const std::int32_t j = m.list.nbr[q];
+    for (std::int32_t q = m.cand_list.row_start[i]; q < m.cand_list.row_start[i + 1]; ++q) {
+      const std::int32_t e = m.cand_slot[q];
+      if (e == m.near_pairs + m.far_pairs) continue;  // out of the contact list: open
+      const std::int32_t j = m.cand_list.nbr[q];
       const double dx = minimum_image(m.x[i] - m.x[j], m.lx, m.half_lx), dy = m.y[i] - m.y[j];
       const double rc = m.radius[i] + m.radius[j];
       if (dx * dx + dy * dy >= rc * rc) continue;
       ContactRecord c;
       c.i = i;
       c.j = j;
-      fill(c, dx, dy, rc, m.pfx[q], m.pfy[q], m.xi[q]);
+      fill(c, dx, dy, rc, m.pfx[e], m.pfy[e], m.spring(q));
       out.push_back(c);
     }
   }

@@ -125,7 +125,11 @@ class Simulation {
   std::int64_t neighbor_pairs() const;   // disk-disk pairs in the current contact list
   std::int64_t candidate_pairs() const;  // disk-disk pairs in the current candidate list
   std::int64_t contact_list_draws()
-      const;  // contact lists drawn (one at every rebuild, and between)
+      const;                        // contact lists drawn (one at every rebuild, and between)
+  std::int64_t near_pairs() const;  // contact-list pairs within touch_skin of touching at the draw
+  // Pair-steps in which a pair of the far block (beyond touch_skin at its
+  // draw) touched, since construction.
+  std::int64_t far_pair_contacts() const;
 
   State state() const;                          // the complete state
   std::vector<ContactRecord> contacts() const;  // open contacts with forces now

@@ -80,5 +80,14 @@ TEST(Gather, NegativeThresholdIsRejected) {
   EXPECT_THROW(Simulation(scene, p, crowded_state(scene)), std::invalid_argument);
 }
 
+TEST(Gather, NegativeOrNonFiniteTouchSkinIsRejected) {
+  const Scene scene = test::open_scene(30.0, 30.0, 16, 1);
+  for (const double bad : {-0.01, std::nan(""), HUGE_VAL}) {
+    DynamicsParams p = test::frictionless_bottom();
+    p.touch_skin = bad;
+    EXPECT_THROW(Simulation(scene, p, crowded_state(scene)), std::invalid_argument) << bad;
+  }
+}
+
 }  // namespace
 }  // namespace granudrag::dem

@@ -209,5 +209,88 @@ TEST(ContactList, DrawnFromTheCandidatesMatchesBruteForceForAnyThreadCount) {
   expect_valid(one, small, skin);
 }
 
+// The near list and far block drawn in one pass from the candidates: the
+// near list is the contact list at the near skin (filter_half_list's, with
+// its transpose, springs and source slots), the far block the other pairs
+// within the contact skin in candidate order (owners, rows), each candidate
+// slot points at its pair (or past both blocks), and all of it is the same
+// for any thread count and into used buffers.
+TEST(ContactList, SplitIntoNearListAndFarBlockMatchesTwoDraws) {
+  const Disks d = random_disks(900, 24.0, 30.0, 7);
+  const HalfList candidates = build(d, 0.3, 1);
+  std::vector<double> cand_xi(candidates.pairs());
+  for (std::size_t q = 0; q < cand_xi.size(); ++q) cand_xi[q] = 1.0 + static_cast<double>(q);
+  const double near_skin = 0.04, skin = 0.2;
+  struct Split {
+    HalfList near, far;
+    std::vector<double> near_xi;
+    std::vector<std::int32_t> near_from, far_from, slot;
+    ListScratch scratch;
+  };
+  auto split = [&](const Disks& disks, const HalfList& source, int threads, Split& s) {
+#pragma omp parallel num_threads(threads)
+    split_half_list(source, cand_xi, disks.arrays(), near_skin, skin, s.near, s.near_xi,
+                    s.near_from, s.far, s.far_from, s.slot, s.scratch);
+  };
+  // The reference: two draws.
+  HalfList near_ref, contact_ref;
+  std::vector<double> near_ref_xi, contact_ref_xi;
+  std::vector<std::int32_t> near_ref_from, contact_ref_from;
+  ListScratch scratch;
+  filter_half_list(candidates, cand_xi, d.arrays(), near_skin, near_ref, near_ref_xi, near_ref_from,
+                   scratch);
+  filter_half_list(candidates, cand_xi, d.arrays(), skin, contact_ref, contact_ref_xi,
+                   contact_ref_from, scratch);
+  std::vector<char> is_near(candidates.pairs(), 0);
+  for (const std::int32_t q : near_ref_from) is_near[q] = 1;
+  std::vector<std::int32_t> far_ref_from;
+  for (const std::int32_t q : contact_ref_from)
+    if (!is_near[q]) far_ref_from.push_back(q);
+  ASSERT_GT(near_ref.pairs(), 300u);
+  ASSERT_GT(far_ref_from.size(), 300u);
+
+  Split one;
+  split(d, candidates, 1, one);
+  expect_same(one.near, near_ref);
+  EXPECT_EQ(one.near_xi, near_ref_xi);
+  EXPECT_EQ(one.near_from, near_ref_from);
+  EXPECT_EQ(one.far_from, far_ref_from);
+  const auto n = static_cast<std::int32_t>(d.x.size());
+  ASSERT_EQ(one.far.row_start.size(), static_cast<std::size_t>(n) + 1);
+  ASSERT_EQ(one.far.pairs(), far_ref_from.size());
+  for (std::int32_t i = 0; i < n; ++i)
+    for (std::int32_t k = one.far.row_start[i]; k < one.far.row_start[i + 1]; ++k) {
+      EXPECT_EQ(one.far.owner[k], i);
+      EXPECT_EQ(candidates.owner[one.far_from[k]], i);
+      EXPECT_EQ(candidates.nbr[one.far_from[k]], one.far.nbr[k]);
+    }
+  const auto np = static_cast<std::int32_t>(one.near.pairs()),
+             nf = static_cast<std::int32_t>(one.far.pairs());
+  std::vector<std::int32_t> slot_ref(candidates.pairs(), np + nf);
+  for (std::int32_t e = 0; e < np; ++e) slot_ref[one.near_from[e]] = e;
+  for (std::int32_t k = 0; k < nf; ++k) slot_ref[one.far_from[k]] = np + k;
+  EXPECT_EQ(one.slot, slot_ref);
+  for (int threads : {2, 3}) {
+    SCOPED_TRACE(threads);
+    Split other;
+    split(d, candidates, threads, other);
+    expect_same(other.near, one.near);
+    EXPECT_EQ(other.far.row_start, one.far.row_start);
+    EXPECT_EQ(other.far.owner, one.far.owner);
+    EXPECT_EQ(other.far.nbr, one.far.nbr);
+    EXPECT_EQ(other.near_xi, one.near_xi);
+    EXPECT_EQ(other.near_from, one.near_from);
+    EXPECT_EQ(other.far_from, one.far_from);
+    EXPECT_EQ(other.slot, one.slot);
+  }
+  // Into the used buffers: a smaller scene.
+  const Disks small = random_disks(300, 24.0, 30.0, 8);
+  const HalfList small_candidates = build(small, 0.3, 2);
+  cand_xi.assign(small_candidates.pairs(), 0.5);
+  split(small, small_candidates, 2, one);
+  expect_valid(one.near, small, near_skin);
+  EXPECT_EQ(one.near.pairs() + one.far.pairs(), brute_force(small, skin).size());
+}
+
 }  // namespace
 }  // namespace granudrag::dem

@@ -153,11 +153,16 @@ constexpr std::uint64_t kGoldenHashFlowing = 0x25056798d2743664ULL;
 
 constexpr std::uint64_t kGoldenHashFlowingSignLaw = 0xe0910985a809df95ULL;
 
-std::uint64_t flowing_hash(int threads, std::int64_t steps,
-                           BottomFriction law = BottomFriction::Implicit, bool rotation = true,
-                           int padded_gather_min_disks = DynamicsParams{}.padded_gather_min_disks) {
+struct FlowingRun {
+  std::uint64_t hash = 0;
+  std::int64_t far_pair_contacts = 0;
+};
+
+FlowingRun flowing_run(int threads, std::int64_t steps, BottomFriction law, bool rotation,
+                       int padded_gather_min_disks, double touch_skin) {
   DynamicsParams p;
   p.padded_gather_min_disks = padded_gather_min_disks;
+  p.touch_skin = touch_skin;
   p.drag_force = 6e-2;
   p.rotation = rotation;
   p.bottom_friction = law;
@@ -165,7 +170,15 @@ std::uint64_t flowing_hash(int threads, std::int64_t steps,
   Simulation sim(paper_scene(), p, paper_packing().state);
   sim.run(steps);
   EXPECT_GT(sim.intruder_x(0), 0.5);  // it moved
-  return hash_state(sim.state());
+  return {hash_state(sim.state()), sim.far_pair_contacts()};
+}
+
+std::uint64_t flowing_hash(int threads, std::int64_t steps,
+                           BottomFriction law = BottomFriction::Implicit, bool rotation = true,
+                           int padded_gather_min_disks = DynamicsParams{}.padded_gather_min_disks) {
+  return flowing_run(threads, steps, law, rotation, padded_gather_min_disks,
+                     DynamicsParams{}.touch_skin)
+      .hash;
 }
 
 TEST(PaperScene, GoldenHashOfFlowingRotatingBedIsIndependentOfThreads) {
@@ -193,6 +206,31 @@ TEST(PaperScene, GoldenHashOfFlowingBedWithSignLawIsIndependentOfThreads) {
 TEST(PaperScene, GoldenHashesHoldWithThePaddedGather) {
   EXPECT_EQ(flowing_hash(2, 3000, BottomFriction::Implicit, true, 0), kGoldenHashFlowing);
   EXPECT_EQ(flowing_hash(1, 3000, BottomFriction::NaiveSign, false, 0), kGoldenHashFlowingSignLaw);
+}
+
+// The split of the contact list into the near list and the far block
+// (touch_skin) changes no bit: with touch_skin 0 every pair open at a draw
+// is a far pair, and thousands of them close before the next draw (their
+// forces reach the gather through its full-order path); with 1 d there is
+// no far block.
+TEST(PaperScene, GoldenHashesHoldForAnyTouchSkin) {
+  const int padded = DynamicsParams{}.padded_gather_min_disks;
+  for (const int threads : {1, 2}) {
+    const FlowingRun all_far =
+        flowing_run(threads, 3000, BottomFriction::Implicit, true, padded, 0.0);
+    std::printf("touch_skin 0, %d threads: %lld far pair contacts\n", threads,
+                static_cast<long long>(all_far.far_pair_contacts));
+    EXPECT_EQ(all_far.hash, kGoldenHashFlowing) << threads << " threads";
+    EXPECT_GT(all_far.far_pair_contacts, 10000) << threads << " threads";
+  }
+  const FlowingRun padded_far = flowing_run(2, 3000, BottomFriction::Implicit, true, 0, 0.0);
+  EXPECT_EQ(padded_far.hash, kGoldenHashFlowing);
+  const FlowingRun sign_far = flowing_run(2, 3000, BottomFriction::NaiveSign, false, padded, 0.0);
+  EXPECT_EQ(sign_far.hash, kGoldenHashFlowingSignLaw);
+  EXPECT_GT(sign_far.far_pair_contacts, 10000);
+  const FlowingRun no_far = flowing_run(1, 3000, BottomFriction::Implicit, true, padded, 1.0);
+  EXPECT_EQ(no_far.hash, kGoldenHashFlowing);
+  EXPECT_EQ(no_far.far_pair_contacts, 0);
 }
 
 TEST(PaperScene, DragRunResumesBitIdentically) {
