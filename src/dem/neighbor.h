@@ -33,7 +33,16 @@
 //   of a build. Results do not change: a pair left out of the contact list
 //   stays open until the next redraw and contributes +0.0.
 //
-// build_half_list, filter_half_list and transfer_springs are collective:
+// * A draw splits the contact list in the same pass (split_half_list):
+//   its near list, the pairs within touch_skin (0.002 d) of touching,
+//   with its transpose, and the far block, the others, open at the draw.
+//   In the paper's bed a quarter of the contact list is far, and few of
+//   those pairs close before the next draw (of the pairs 0.005-0.06 d
+//   apart, 2 in 1660 touch 30 steps later; of those 0-0.005 d apart, 1 in
+//   10), so the simulation tests them for contact each step, at a third
+//   of a pair evaluation's cost, and evaluates only the ones that touch.
+//
+// build_half_list, filter_half_list, split_half_list and transfer_springs are collective:
 // call them from every thread of an OpenMP team (or outside any parallel
 // region).
 #pragma once

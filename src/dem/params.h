@@ -86,7 +86,7 @@ struct DynamicsParams {
   int contact_draw_min_steps = 15;  // a bed that would draw its contact list more often than
                                     // every this many steps runs the neighbour list itself
                                     // (>= 0; 0: always draw); never changes results, steps
-  double touch_skin = 0.005;        // pairs of the contact list within this of touching at a draw
+  double touch_skin = 0.002;        // pairs of the contact list within this of touching at a draw
                                     // run the full pair loop; the others are only tested for
                                     // contact each step (>= 0); never changes results, d
   int padded_gather_min_disks = 8192;  // with more disks than this per thread (threads), the

@@ -39,10 +39,13 @@
 //   B neighbour rebuild when a disk may have moved half the skin (all
 //     threads; new shares)
 //   C disk-disk pair forces of the row share (one per pair, into pair
-//     arrays)
+//     arrays): the near list's over the flat pair loop, then the far
+//     block's, tested for contact and evaluated only where they touch
+//     (far_pair_forces)
 //   D intruder contacts of the row share's disks                   | barrier
-//   E per-disk gather in ascending partner id (over the list, or over
-//     fixed slots per disk in a large system: gather_padded), then the
+//   E per-disk gather in ascending partner id (over the near list, or
+//     over fixed slots per disk in a large system: gather_padded; a disk
+//     with a touching far pair again over all its pairs), then the
 //     second half kick, of the disk share; the last thread sums and moves
 //     the intruders
 // and none after E: the next A of a thread reads only the disks it kicked.
@@ -1399,6 +1402,15 @@ int Simulation::Impl::far_pair_forces(std::int32_t k0, std::int32_t k1, ThreadSl
     return 0;
   int flag = 0;
   for (std::int32_t k = k0; k < k1; ++k) {
+    // Four flags at a time: nearly all are 0.
+    if (k + 4 <= k1) {
+      std::uint64_t four[2];
+      std::memcpy(four, &far_hit[k], sizeof four);
+      if ((four[0] | four[1]) == 0) {
+        k += 3;
+        continue;
+      }
+    }
     if (!far_hit[k]) continue;
     const bool touching =
         disks_touch(far.owner[k], far.nbr[k], x.data(), y.data(), radius.data(), lx, half_lx);
