@@ -35,7 +35,8 @@
 // that every thread takes the same time over it, from the threads'
 // measured rates), which with the packer's spatial numbering are bands of
 // the box; two barriers per step (dem/barrier.h) between the phases
-//   A kick + drift of the disk share (+ displacement for the skin) | barrier
+//   A kick + drift of the disk share (+ displacement for the skin; after
+//     the first step of a run only the drift: E did the kicks)   | barrier
 //   B neighbour rebuild when a disk may have moved half the skin (all
 //     threads; new shares)
 //   C disk-disk pair forces of the row share (one per pair, into pair
@@ -46,8 +47,10 @@
 //   E per-disk gather in ascending partner id (over the near list, or
 //     over fixed slots per disk in a large system: gather_padded; a disk
 //     with a touching far pair again over all its pairs), then the
-//     second half kick, of the disk share; the last thread sums and moves
-//     the intruders
+//     second half kick, of the disk share, and, but in a run's last step,
+//     the next step's first half kick and prediction from the same forces
+//     (one pass over the disks fewer per step); the last thread sums and
+//     moves the intruders
 // and none after E: the next A of a thread reads only the disks it kicked.
 // A thread thus reads another's data only across its band's edges: on two
 // cores a step's cost is set by how many cache lines cross between them.
@@ -231,13 +234,15 @@ template <bool kExternal, class V>
 // Phase A for mobile disks [i0, i1): the first half kick to v(t+dt/2), the
 // full-step prediction v~ (a second half kick with the same acceleration),
 // the drift, and the largest squared displacement since the last list
-// build. Returns the bits of that maximum (nonnegative_order_bits); sets
+// build. kPredicted: the kicks were done by the last step's kick_loop
+// (kAhead), from the same forces and with the same arithmetic; only the
+// drift is left. Returns the bits of that maximum (nonnegative_order_bits); sets
 // bad_out when a new position is not finite or beyond a wall line.
 //
 // V is double, or Lane2 in the portable build (two disks per iteration; the
 // x86-64-v3 build vectorises the double form itself). i1 - i0 must be a
 // multiple of the lanes.
-template <BottomFriction kLaw, bool kExternal, class V>
+template <BottomFriction kLaw, bool kExternal, bool kPredicted, class V>
 std::int64_t kick_drift_loop(std::int32_t i0, std::int32_t i1, const double* __restrict fx,
                              const double* __restrict fy, const double* __restrict ext_fx,
                              const double* __restrict ext_fy, const double* __restrict inv_mass,
@@ -260,16 +265,23 @@ std::int64_t kick_drift_loop(std::int32_t i0, std::int32_t i1, const double* __r
   // without this the compiler gives up at its limit of run-time alias checks).
 #pragma GCC ivdep
   for (std::int32_t i = i0; i < i1; i += kLanes<V>) {
-    V ax, ay;
-    disk_acceleration<kExternal>(i, fx, fy, ext_fx, ext_fy, inv_mass, ax, ay);
-    V hx = load<V>(vx + i), hy = load<V>(vy + i);
-    half_kick<kLaw>(hx, hy, ax, ay, h, friction);
-    V px = hx, py = hy;
-    half_kick<kLaw>(px, py, ax, ay, h, friction);
-    store(vhx + i, hx);
-    store(vhy + i, hy);
-    store(vpx + i, px);
-    store(vpy + i, py);
+    V hx, hy;
+    if constexpr (kPredicted) {
+      hx = load<V>(vhx + i);
+      hy = load<V>(vhy + i);
+    } else {
+      V ax, ay;
+      disk_acceleration<kExternal>(i, fx, fy, ext_fx, ext_fy, inv_mass, ax, ay);
+      hx = load<V>(vx + i);
+      hy = load<V>(vy + i);
+      half_kick<kLaw>(hx, hy, ax, ay, h, friction);
+      V px = hx, py = hy;
+      half_kick<kLaw>(px, py, ax, ay, h, friction);
+      store(vhx + i, hx);
+      store(vhy + i, hy);
+      store(vpx + i, px);
+      store(vpy + i, py);
+    }
     const V xs = load<V>(x + i) + step_dt * hx;
     const V xn = select(xs >= half_box, xs - box, select(xs < -half_box, xs + box, xs));
     store(x + i, xn);
@@ -304,16 +316,20 @@ std::int64_t kick_drift_loop(std::int32_t i0, std::int32_t i1, const double* __r
 // from v(t+dt/2) with the gathered forces, the spin update, and the
 // watchdog (a velocity or force not finite; the positions, and the wall
 // lines, were checked after this step's drift). Returns 1 when the watchdog
-// trips.
-template <BottomFriction kLaw, bool kExternal, bool kRot, class V>
+// trips. kAhead: also the next step's first half kick and prediction (v(t +
+// 3dt/2), its v~, and the spins'), which kick_drift_loop would compute
+// from these same forces: within a run nothing changes them in between.
+// Not across runs, since a caller may set an external force between two.
+template <BottomFriction kLaw, bool kExternal, bool kRot, bool kAhead, class V>
 int kick_loop(std::int32_t i0, std::int32_t i1, const double* __restrict fx,
               const double* __restrict fy, const double* __restrict spin_sum,
               const double* __restrict ext_fx, const double* __restrict ext_fy,
-              const double* __restrict inv_mass, const double* __restrict vhx,
-              const double* __restrict vhy, double* __restrict vx, double* __restrict vy,
-              const double* __restrict radius, const double* __restrict omh,
-              const double* __restrict inv_inertia, double* __restrict torque,
-              double* __restrict omega, const double h, const double friction) {
+              const double* __restrict inv_mass, double* __restrict vhx, double* __restrict vhy,
+              double* __restrict vpx, double* __restrict vpy, double* __restrict vx,
+              double* __restrict vy, const double* __restrict radius, double* __restrict omh,
+              double* __restrict omp, const double* __restrict inv_inertia,
+              double* __restrict torque, double* __restrict omega, const double h,
+              const double friction) {
   int bad = 0;
   [[maybe_unused]] decltype(V{} > V{}) lane_bad{};  // Lane2: the lanes that tripped
   for (std::int32_t i = i0; i < i1; i += kLanes<V>) {
@@ -324,10 +340,28 @@ int kick_loop(std::int32_t i0, std::int32_t i1, const double* __restrict fx,
     half_kick<kLaw>(nvx, nvy, ax, ay, h, friction);
     store(vx + i, nvx);
     store(vy + i, nvy);
+    if constexpr (kAhead) {
+      V hx = nvx, hy = nvy;
+      half_kick<kLaw>(hx, hy, ax, ay, h, friction);
+      V px = hx, py = hy;
+      half_kick<kLaw>(px, py, ax, ay, h, friction);
+      store(vhx + i, hx);
+      store(vhy + i, hy);
+      store(vpx + i, px);
+      store(vpy + i, py);
+    }
     if constexpr (kRot) {
       const V tq = -load<V>(radius + i) * load<V>(spin_sum + i);
       store(torque + i, tq);
-      store(omega + i, load<V>(omh + i) + h * tq * load<V>(inv_inertia + i));
+      const V iin = load<V>(inv_inertia + i);
+      const V om = load<V>(omh + i) + h * tq * iin;
+      store(omega + i, om);
+      if constexpr (kAhead) {
+        const V a = tq * iin;
+        const V oh = om + h * a;
+        store(omh + i, oh);
+        store(omp + i, oh + h * a);
+      }
     }
     const V check = nvx + nvy + sx + sy;
     if constexpr (std::is_same_v<V, double>)
@@ -530,7 +564,7 @@ struct Simulation::Impl {
 
   DiskArrays arrays() const { return {x.data(), y.data(), radius.data(), fixed.data(), n, lx}; }
   double intruder_acceleration(int k) const;
-  void kick_drift(std::int32_t i0, std::int32_t i1, ThreadSlot& slot);
+  void kick_drift(std::int32_t i0, std::int32_t i1, ThreadSlot& slot, bool predicted);
   void intruder_kick_drift(double& idisp);
   void rebuild_disks();  // collective: candidate list, then the contact list
   void draw_contacts(bool fresh_candidates, double dmax);  // collective
@@ -558,7 +592,7 @@ struct Simulation::Impl {
   // (their far_touching).
   template <bool kRot>
   void gather_kick(std::int32_t i0, std::int32_t i1, ThreadSlot& slot, const ThreadSlot* team,
-                   int team_size);
+                   int team_size, bool ahead);
   void intruder_kick();
   void advance(std::int64_t steps);
   template <bool kRot>
@@ -1063,21 +1097,29 @@ double Simulation::Impl::intruder_acceleration(int k) const {
   return (ifx[k] + drag) / imass[k];
 }
 
-void Simulation::Impl::kick_drift(std::int32_t i0, std::int32_t i1, ThreadSlot& slot) {
+void Simulation::Impl::kick_drift(std::int32_t i0, std::int32_t i1, ThreadSlot& slot,
+                                  bool predicted) {
   const std::int32_t i_end = std::min<std::int32_t>(i1, static_cast<std::int32_t>(n_mobile));
   std::int64_t maxbits = 0;
   int bad = 0;
-  dispatch_kick(p.bottom_friction, has_external, [&](auto law, auto ext) {
-    const auto [a, b] = split_lanes(i0, i_end, [&](auto v, std::int32_t j0, std::int32_t j1) {
-      return kick_drift_loop<decltype(law)::value, decltype(ext)::value, decltype(v)>(
-          j0, j1, fx.data(), fy.data(), ext_fx.data(), ext_fy.data(), inv_mass.data(), vx.data(),
-          vy.data(), vhx.data(), vhy.data(), vpx.data(), vpy.data(), x.data(), y.data(),
-          xref.data(), yref.data(), hdt, dt, mu_g, lx, half_lx, scene.walls, half_ly, bad);
+  auto run = [&](auto pred) {
+    dispatch_kick(p.bottom_friction, has_external, [&](auto law, auto ext) {
+      const auto [a, b] = split_lanes(i0, i_end, [&](auto v, std::int32_t j0, std::int32_t j1) {
+        return kick_drift_loop<decltype(law)::value, decltype(ext)::value, decltype(pred)::value,
+                               decltype(v)>(
+            j0, j1, fx.data(), fy.data(), ext_fx.data(), ext_fy.data(), inv_mass.data(), vx.data(),
+            vy.data(), vhx.data(), vhy.data(), vpx.data(), vpy.data(), x.data(), y.data(),
+            xref.data(), yref.data(), hdt, dt, mu_g, lx, half_lx, scene.walls, half_ly, bad);
+      });
+      maxbits = std::max(a, b);
     });
-    maxbits = std::max(a, b);
-  });
+  };
+  if (predicted)
+    run(std::true_type{});
+  else
+    run(std::false_type{});
   slot.drift_flag = bad;
-  if (p.rotation) {
+  if (p.rotation && !predicted) {
     for (std::int32_t i = i0; i < i_end; ++i) {
       const double a = torque[i] * inv_inertia[i];
       omh[i] = omega[i] + hdt * a;
@@ -1519,7 +1561,7 @@ void Simulation::Impl::intruder_totals() {
 
 template <bool kRot>
 void Simulation::Impl::gather_kick(std::int32_t i0, std::int32_t i1, ThreadSlot& slot,
-                                   const ThreadSlot* team, int team_size) {
+                                   const ThreadSlot* team, int team_size, bool ahead) {
   const double* PFX = pfx.data();
   const double* PFY = pfy.data();
   const double* PFT = kRot ? pft.data() : nullptr;
@@ -1558,16 +1600,24 @@ void Simulation::Impl::gather_kick(std::int32_t i0, std::int32_t i1, ThreadSlot&
   // Kick the mobile disks among them.
   const std::int32_t i_end = std::min<std::int32_t>(i1, static_cast<std::int32_t>(n_mobile));
   int bad = 0;
-  dispatch_kick(p.bottom_friction, has_external, [&](auto law, auto ext) {
-    const auto [a, b] = split_lanes(i0, i_end, [&](auto v, std::int32_t j0, std::int32_t j1) {
-      return kick_loop<decltype(law)::value, decltype(ext)::value, kRot, decltype(v)>(
-          j0, j1, fx.data(), fy.data(), ST, ext_fx.data(), ext_fy.data(), inv_mass.data(),
-          vhx.data(), vhy.data(), vx.data(), vy.data(), radius.data(), kRot ? omh.data() : nullptr,
-          kRot ? inv_inertia.data() : nullptr, kRot ? torque.data() : nullptr,
-          kRot ? omega.data() : nullptr, hdt, mu_g);
+  auto run = [&](auto ah) {
+    dispatch_kick(p.bottom_friction, has_external, [&](auto law, auto ext) {
+      const auto [a, b] = split_lanes(i0, i_end, [&](auto v, std::int32_t j0, std::int32_t j1) {
+        return kick_loop<decltype(law)::value, decltype(ext)::value, kRot, decltype(ah)::value,
+                         decltype(v)>(
+            j0, j1, fx.data(), fy.data(), ST, ext_fx.data(), ext_fy.data(), inv_mass.data(),
+            vhx.data(), vhy.data(), vpx.data(), vpy.data(), vx.data(), vy.data(), radius.data(),
+            kRot ? omh.data() : nullptr, kRot ? omp.data() : nullptr,
+            kRot ? inv_inertia.data() : nullptr, kRot ? torque.data() : nullptr,
+            kRot ? omega.data() : nullptr, hdt, mu_g);
+      });
+      bad = a | b;
     });
-    bad = a | b;
-  });
+  };
+  if (ahead)
+    run(std::true_type{});
+  else
+    run(std::false_type{});
   slot.bad_flag = bad;
 }
 
@@ -1626,7 +1676,7 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
       // A: kick + drift.
       auto t_phase =
           timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
-      kick_drift(d0, d1, slot);
+      kick_drift(d0, d1, slot, s > 0);
       if (tid == nt - 1) intruder_kick_drift(idisp_shared);
       if (timed) slot.busy_disks += since(t_phase);
       step_barrier.wait();
@@ -1694,7 +1744,7 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
       }
       // E: gather + kick.
       if (timed) t_phase = std::chrono::steady_clock::now();
-      gather_kick<kRot>(d0, d1, slot, slots.data(), nt);
+      gather_kick<kRot>(d0, d1, slot, slots.data(), nt, s + 1 < steps);
       if (tid == nt - 1) {
         intruder_totals();
         intruder_kick();
@@ -1787,7 +1837,7 @@ void Simulation::Impl::initial_forces() {
     intruder_totals();
     // Gather without kicking: reuse gather_kick on a copy of the velocities.
     std::vector<double> keep_vx = vx, keep_vy = vy, keep_om = omega;
-    gather_kick<kRot>(0, n, slot, &slot, 1);
+    gather_kick<kRot>(0, n, slot, &slot, 1, false);
     vx = keep_vx;
     vy = keep_vy;
     if constexpr (kRot) omega = keep_om;

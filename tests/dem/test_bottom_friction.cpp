@@ -63,6 +63,23 @@ TEST(BottomFriction, ForceAboveThresholdAcceleratesAtTheNetRate) {
   EXPECT_EQ(s.vy[0], 0.0);
 }
 
+// A force set between two runs acts from the first step of the second
+// (the engine kicks a step ahead within one run, never across runs).
+TEST(BottomFriction, ForceSetBetweenRunsActsFromTheNextStep) {
+  Lone l;
+  Simulation sim(l.scene, DynamicsParams{}, l.state);
+  sim.run(3000);
+  EXPECT_EQ(sim.state().vx[0], 0.0);
+  const double t1 = sim.time();
+  const double f = 3.0 * kMuG;
+  sim.set_external_force(0, f, 0.0);
+  sim.run(10000);
+  const State s = sim.state();
+  const double a_expected = (f - kMuG) / 1.0, t = sim.time() - t1;
+  EXPECT_NEAR(s.vx[0] / t, a_expected, 1e-9 * a_expected);
+  EXPECT_NEAR((s.x[0] + 20.0) / (0.5 * t * t), a_expected, 1e-9 * a_expected);
+}
+
 TEST(BottomFriction, NaiveSignLawJittersUnderASubThresholdForce) {
   Lone l;
   DynamicsParams p;
