@@ -236,139 +236,22 @@ void assemble_half_list(HalfList& out, ListScratch& scratch, std::int32_t n) {
 }
 }  // namespace
 
-// In three passes over each thread's static range, none serial: the
-// distance test of its rows' pairs (arithmetic only, vectorised in the
-// x86-64-v3 build); their rows, owners, springs and source slots at the
-// offset of the pairs kept by the threads before; then the transpose of its
-// partners, read from the source's transpose (ascending owner already) by
-// the slot map. A barrier between passes; the arrays do not depend on the
-// number of threads.
 void filter_half_list(const HalfList& source, const std::vector<double>& source_xi,
                       const DiskArrays& d, double skin, HalfList& out, std::vector<double>& out_xi,
                       std::vector<std::int32_t>& from_source, ListScratch& scratch) {
-  const int nt = omp_get_num_threads();
-  const int tid = omp_get_thread_num();
-  const std::int32_t n = d.n;
-  const auto [i0, i1] = thread_rows(n);
-#pragma omp single
-  {
-    if (static_cast<int>(scratch.threads.size()) < nt) scratch.threads.resize(nt);
-    scratch.to_out.resize(source.pairs());
-    out.row_start.resize(static_cast<std::size_t>(n) + 1);
-    out.in_start.resize(static_cast<std::size_t>(n) + 1);
-  }
-  ListScratch::PerThread& mine = scratch.threads[tid];
-  const std::int32_t s0 = source.row_start[i0], s1 = source.row_start[i1];
-  const std::int32_t k0 = source.in_start[i0], k1 = source.in_start[i1];
-  const auto span = static_cast<std::size_t>(std::max(s1 - s0, k1 - k0)) + 1;
-  if (mine.near.size() < span) mine.near.resize(span);
-  if (mine.before.size() < span) mine.before.resize(span);
-  {
-    const std::int32_t* __restrict const own = source.owner.data();
-    const std::int32_t* __restrict const nbr = source.nbr.data();
-    const double* __restrict const x = d.x;
-    const double* __restrict const y = d.y;
-    const double* __restrict const r = d.radius;
-    std::int32_t* __restrict const near = mine.near.data() - s0;
-    const double lx = d.lx, half_lx = 0.5 * d.lx;
-    for (std::int32_t q = s0; q < s1; ++q) {
-      const std::int32_t i = own[q], j = nbr[q];
-      const double dx = minimum_image(x[i] - x[j], lx, half_lx);
-      const double dy = y[i] - y[j];
-      const double cut = r[i] + r[j] + skin;
-      near[q] = dx * dx + dy * dy < cut * cut ? 1 : 0;
-    }
-    // The kept pairs before each pair, a flat running sum: a loop per row
-    // would end in a mispredicted exit at nearly every row.
-    std::int32_t* __restrict const before = mine.before.data() - s0;
-    std::int32_t kept = 0;
-    for (std::int32_t q = s0; q < s1; ++q) {
-      before[q] = kept;
-      kept += near[q];
-    }
-    before[s1] = kept;
-    mine.kept = kept;
-  }
-#pragma omp barrier
-  std::int64_t offset = 0, total = 0;
-  for (int t = 0; t < nt; ++t) {
-    if (t < tid) offset += scratch.threads[t].kept;
-    total += scratch.threads[t].kept;
-  }
-#pragma omp single
-  {
-    const auto np = static_cast<std::size_t>(total);
-    out.nbr.resize(np);
-    out.owner.resize(np);
-    out.in_pair.resize(np);
-    from_source.resize(np);
-    out_xi.resize(np);
-    out.row_start[n] = static_cast<std::int32_t>(total);
-  }
-  {
-    const std::int32_t* const near = mine.near.data() - s0;
-    std::int32_t* const to_out = scratch.to_out.data();
-    const std::int32_t* const before = mine.before.data() - s0;
-    for (std::int32_t i = i0; i < i1; ++i)
-      out.row_start[i] = static_cast<std::int32_t>(offset + before[source.row_start[i]]);
-    // Every pair up to the range's last kept one is written at the next
-    // free slot, which only a kept pair claims (a dropped pair's values are
-    // overwritten by the next kept one): no branch that the mix of kept and
-    // dropped pairs would make mispredict. Past the last kept pair the slot
-    // belongs to the next thread.
-    std::int32_t last = s1;
-    while (last > s0 && !near[last - 1]) --last;
-    auto p = static_cast<std::int32_t>(offset);
-    for (std::int32_t q = s0; q < last; ++q) {
-      out.nbr[p] = source.nbr[q];
-      out.owner[p] = source.owner[q];
-      from_source[p] = q;
-      out_xi[p] = source_xi[q];
-      to_out[q] = near[q] ? p : -1;
-      p += near[q];
-    }
-    for (std::int32_t q = last; q < s1; ++q) to_out[q] = -1;
-  }
-#pragma omp barrier
-  // The transpose, for partners j of the same static range.
-  {
-    const std::int32_t* const to_out = scratch.to_out.data();
-    std::int32_t* const before = mine.before.data() - k0;
-    std::int32_t kept_in = 0;
-    for (std::int32_t k = k0; k < k1; ++k) {
-      before[k] = kept_in;
-      kept_in += to_out[source.in_pair[k]] >= 0 ? 1 : 0;
-    }
-    before[k1] = kept_in;
-    mine.kept_in = kept_in;
-  }
-#pragma omp barrier
-  {
-    std::int64_t in_offset = 0;
-    for (int t = 0; t < tid; ++t) in_offset += scratch.threads[t].kept_in;
-    const std::int32_t* const to_out = scratch.to_out.data();
-    const std::int32_t* const before = mine.before.data() - k0;
-    for (std::int32_t j = i0; j < i1; ++j)
-      out.in_start[j] = static_cast<std::int32_t>(in_offset + before[source.in_start[j]]);
-    if (i1 == n) out.in_start[n] = static_cast<std::int32_t>(total);
-    // Branchless as above, up to the last kept entry.
-    std::int32_t last = k1;
-    while (last > k0 && to_out[source.in_pair[last - 1]] < 0) --last;
-    auto at = static_cast<std::int32_t>(in_offset);
-    for (std::int32_t k = k0; k < last; ++k) {
-      const std::int32_t p = to_out[source.in_pair[k]];
-      out.in_pair[at] = p;
-      at += p >= 0 ? 1 : 0;
-    }
-  }
-#pragma omp barrier
+  // The near list of a split with one skin (its far block is empty).
+  split_half_list(source, source_xi, d, skin, skin, out, out_xi, from_source, scratch.no_far,
+                  scratch.no_far_from, scratch.to_out, scratch);
 }
 
-// As filter_half_list, with two skins in the same passes: the kept pairs
-// within near_skin of touching form the near list (rows, owners, springs,
-// source slots and the transpose), the others the far block (rows, owners
-// and source slots; no transpose), and every source pair gets its slot
-// (slot_of_source).
+// In three passes over each thread's static range, none serial: the
+// distance test of its rows' pairs at both skins (arithmetic only,
+// vectorised in the x86-64-v3 build) with running counts of each block;
+// their rows, owners, springs and source slots at the offsets of the pairs
+// kept by the threads before, and every source pair's slot; then the near
+// list's transpose for its partners, read from the source's transpose
+// (ascending owner already) by the slots. A barrier between passes; the
+// arrays do not depend on the number of threads.
 void split_half_list(const HalfList& source, const std::vector<double>& source_xi,
                      const DiskArrays& d, double near_skin, double skin, HalfList& near,
                      std::vector<double>& near_xi, std::vector<std::int32_t>& near_from,
@@ -462,8 +345,11 @@ void split_half_list(const HalfList& source, const std::vector<double>& source_x
       near.row_start[i] = static_cast<std::int32_t>(offset + before[source.row_start[i]]);
       far.row_start[i] = static_cast<std::int32_t>(far_offset + before_far[source.row_start[i]]);
     }
-    // Each block written as filter_half_list writes its list: every pair
-    // up to the block's last one at the next free slot.
+    // Every pair up to the range's last kept one is written at the next
+    // free slot of its block, which only a kept pair claims (a dropped
+    // pair's values are overwritten by the next kept one): no branch that
+    // the mix of kept and dropped pairs would make mispredict. Past the last
+    // kept pair the slot belongs to the next thread.
     std::int32_t last = s1;
     while (last > s0 && !is_near[last - 1]) --last;
     auto e = static_cast<std::int32_t>(offset);

@@ -127,7 +127,9 @@ struct ListScratch {
     std::int64_t kept_far = 0;
   };
   std::vector<PerThread> threads;
-  std::vector<std::int32_t> to_out;  // filter_half_list: slot of each source pair, or -1
+  std::vector<std::int32_t> to_out;  // filter_half_list: slot of each source pair
+  HalfList no_far;                   // filter_half_list: the (empty) far block of its split
+  std::vector<std::int32_t> no_far_from;
   // Positions, radii and wall flags in the grid's cell order (that of
   // CellGrid::order()), so that the candidates of a row of three cells are
   // read as one contiguous run.

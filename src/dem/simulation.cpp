@@ -231,6 +231,23 @@ template <bool kExternal, class V>
   ay *= im;
 }
 
+// The first half kick of disks i.. from velocity (vx, vy) to v(t+dt/2),
+// left in (vx, vy) and stored in (vhx, vhy), and the full-step prediction
+// v~ (a second half kick with the same acceleration), stored in (vpx, vpy).
+template <BottomFriction kLaw, class V>
+[[gnu::always_inline]] inline void first_kick(std::int32_t i, V& vx, V& vy, V ax, V ay, double h,
+                                              double friction, double* __restrict vhx,
+                                              double* __restrict vhy, double* __restrict vpx,
+                                              double* __restrict vpy) {
+  half_kick<kLaw>(vx, vy, ax, ay, h, friction);
+  V px = vx, py = vy;
+  half_kick<kLaw>(px, py, ax, ay, h, friction);
+  store(vhx + i, vx);
+  store(vhy + i, vy);
+  store(vpx + i, px);
+  store(vpy + i, py);
+}
+
 // Phase A for mobile disks [i0, i1): the first half kick to v(t+dt/2), the
 // full-step prediction v~ (a second half kick with the same acceleration),
 // the drift, and the largest squared displacement since the last list
@@ -274,13 +291,7 @@ std::int64_t kick_drift_loop(std::int32_t i0, std::int32_t i1, const double* __r
       disk_acceleration<kExternal>(i, fx, fy, ext_fx, ext_fy, inv_mass, ax, ay);
       hx = load<V>(vx + i);
       hy = load<V>(vy + i);
-      half_kick<kLaw>(hx, hy, ax, ay, h, friction);
-      V px = hx, py = hy;
-      half_kick<kLaw>(px, py, ax, ay, h, friction);
-      store(vhx + i, hx);
-      store(vhy + i, hy);
-      store(vpx + i, px);
-      store(vpy + i, py);
+      first_kick<kLaw>(i, hx, hy, ax, ay, h, friction, vhx, vhy, vpx, vpy);
     }
     const V xs = load<V>(x + i) + step_dt * hx;
     const V xn = select(xs >= half_box, xs - box, select(xs < -half_box, xs + box, xs));
@@ -342,13 +353,7 @@ int kick_loop(std::int32_t i0, std::int32_t i1, const double* __restrict fx,
     store(vy + i, nvy);
     if constexpr (kAhead) {
       V hx = nvx, hy = nvy;
-      half_kick<kLaw>(hx, hy, ax, ay, h, friction);
-      V px = hx, py = hy;
-      half_kick<kLaw>(px, py, ax, ay, h, friction);
-      store(vhx + i, hx);
-      store(vhy + i, hy);
-      store(vpx + i, px);
-      store(vpy + i, py);
+      first_kick<kLaw>(i, hx, hy, ax, ay, h, friction, vhx, vhy, vpx, vpy);
     }
     if constexpr (kRot) {
       const V tq = -load<V>(radius + i) * load<V>(spin_sum + i);
