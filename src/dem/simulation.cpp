@@ -497,8 +497,8 @@ struct Simulation::Impl {
   double drag = 0;
 
   // Neighbour data: the candidate list (skin neighbor_skin, from the grid)
-  // and the contact list drawn from it (skin contact_skin), over which the
-  // pair loop and the gather run; the springs live in the contact list.
+  // and the contact list drawn from it (skin contact_skin), in the two
+  // blocks below.
   CellGrid grid;
   HalfList cand_list;
   std::vector<double> cand_xi;  // the springs in candidate slots, through a draw or a build
@@ -527,7 +527,6 @@ struct Simulation::Impl {
   // per thread (set once; a smaller team than p.threads changes only the
   // speed).
   bool padded_gather = false;
-  std::vector<std::int32_t> from_cand;       // slot in cand_list of each contact pair
   std::vector<double> xref, yref;            // positions when the contact list was drawn
   std::vector<double> xref_cand, yref_cand;  // positions when the candidate list was built
   double cand_disp = 0;  // largest displacement since the candidate build, at the last draw, d
