@@ -343,6 +343,10 @@ int kick_loop(std::int32_t i0, std::int32_t i1, const double* __restrict fx,
               const double friction) {
   int bad = 0;
   [[maybe_unused]] decltype(V{} > V{}) lane_bad{};  // Lane2: the lanes that tripped
+  // As in kick_drift_loop: each iteration touches only element i of each
+  // array (without this the compiler stops at its limit of run-time alias
+  // checks for the forms that also kick ahead, and leaves them scalar).
+#pragma GCC ivdep
   for (std::int32_t i = i0; i < i1; i += kLanes<V>) {
     const V sx = load<V>(fx + i), sy = load<V>(fy + i);
     V ax, ay;
