@@ -331,6 +331,12 @@ std::int64_t kick_drift_loop(std::int32_t i0, std::int32_t i1, const double* __r
 // 3dt/2), its v~, and the spins'), which kick_drift_loop would compute
 // from these same forces: within a run nothing changes them in between.
 // Not across runs, since a caller may set an external force between two.
+// Nothing reads v(t+dt), omega(t+dt) and the torque within a run but the
+// next step's first kick, which kAhead does here from the registers: so
+// kAhead does not store them (four arrays fewer written per step); the
+// run's last step, which does not kick ahead, stores them for the caller
+// and the next run. (diagnose then finds a non-finite velocity in vhx,
+// vhy, which a non-finite v(t+dt) makes non-finite.)
 template <BottomFriction kLaw, bool kExternal, bool kRot, bool kAhead, class V>
 int kick_loop(std::int32_t i0, std::int32_t i1, const double* __restrict fx,
               const double* __restrict fy, const double* __restrict spin_sum,
@@ -353,18 +359,22 @@ int kick_loop(std::int32_t i0, std::int32_t i1, const double* __restrict fx,
     disk_acceleration<kExternal>(i, fx, fy, ext_fx, ext_fy, inv_mass, ax, ay);
     V nvx = load<V>(vhx + i), nvy = load<V>(vhy + i);
     half_kick<kLaw>(nvx, nvy, ax, ay, h, friction);
-    store(vx + i, nvx);
-    store(vy + i, nvy);
+    if constexpr (!kAhead) {
+      store(vx + i, nvx);
+      store(vy + i, nvy);
+    }
     if constexpr (kAhead) {
       V hx = nvx, hy = nvy;
       first_kick<kLaw>(i, hx, hy, ax, ay, h, friction, vhx, vhy, vpx, vpy);
     }
     if constexpr (kRot) {
       const V tq = -load<V>(radius + i) * load<V>(spin_sum + i);
-      store(torque + i, tq);
       const V iin = load<V>(inv_inertia + i);
       const V om = load<V>(omh + i) + h * tq * iin;
-      store(omega + i, om);
+      if constexpr (!kAhead) {
+        store(torque + i, tq);
+        store(omega + i, om);
+      }
       if constexpr (kAhead) {
         const V a = tq * iin;
         const V oh = om + h * a;
@@ -1780,7 +1790,8 @@ void Simulation::Impl::diagnose(std::int64_t at_step) const {
   // First particle (lowest id) with a problem, in a fixed order of causes.
   for (std::int32_t i = 0; i < n; ++i) {
     if (!std::isfinite(x[i]) || !std::isfinite(y[i]) || !std::isfinite(vx[i]) ||
-        !std::isfinite(vy[i]) || !std::isfinite(fx[i]) || !std::isfinite(fy[i]))
+        !std::isfinite(vy[i]) || !std::isfinite(vhx[i]) || !std::isfinite(vhy[i]) ||
+        !std::isfinite(fx[i]) || !std::isfinite(fy[i]))
       throw InstabilityError(at_step, i, "non-finite position, velocity or force (NaN/inf)");
   }
   for (int k = 0; k < ni; ++k)
