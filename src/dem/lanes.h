@@ -1,4 +1,5 @@
-// Two-lane doubles for the portable build's pair loop.
+// Two-lane doubles for the portable build's pair loop; four-lane doubles
+// for the x86-64-v3 build's second kick.
 //
 // The portable x86-64 build has SSE2 and nothing wider, and the compiler
 // will not vectorise the pair loop there by itself (its operands are
@@ -9,6 +10,11 @@
 // scalar code applied to each lane (addpd, mulpd, divpd, sqrtpd are
 // correctly rounded like their scalar forms; fabs, copysign and select are
 // bit operations), so a pair gives the same bits in either form.
+//
+// Lane4 (AVX) is for loops the compiler vectorises well by itself but that
+// gain from a branch it cannot write: the second kick skips the square root
+// and division of the bottom friction when all four disks of a group stay
+// stuck (kick_loop in simulation.cpp).
 #pragma once
 
 #include <cmath>
@@ -18,6 +24,9 @@
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#endif
+#if defined(__AVX__)
+#include <immintrin.h>
 #endif
 
 namespace granudrag::dem {
@@ -86,5 +95,37 @@ using Mask2 = std::int64_t __attribute__((vector_size(16)));  // lanes all ones 
 [[gnu::always_inline]] inline bool any_lane(Mask2 c) {
   return (c[0] | c[1]) != 0;
 }
+
+// True when every lane of the mask is set.
+[[gnu::always_inline]] inline bool all_lanes(bool c) {
+  return c;
+}
+[[gnu::always_inline]] inline bool all_lanes(Mask2 c) {
+  return (c[0] & c[1]) != 0;
+}
+
+#if defined(__AVX__)
+// Four lanes, the same operations on 256-bit vectors (AVX builds only).
+using Lane4 = double __attribute__((vector_size(32)));
+using Mask4 = std::int64_t __attribute__((vector_size(32)));
+
+[[gnu::always_inline]] inline Lane4 select(Mask4 c, Lane4 a, Lane4 b) {
+  return reinterpret_cast<Lane4>((reinterpret_cast<Mask4>(a) & c) |
+                                 (reinterpret_cast<Mask4>(b) & ~c));
+}
+[[gnu::always_inline]] inline Lane4 lane_sqrt(Lane4 v) {
+  return reinterpret_cast<Lane4>(_mm256_sqrt_pd(reinterpret_cast<__m256d>(v)));
+}
+[[gnu::always_inline]] inline Mask4 lane_not_finite(Lane4 v) {
+  return (v - v) != 0.0;
+}
+[[gnu::always_inline]] inline bool any_lane(Mask4 c) {
+  return _mm256_movemask_pd(reinterpret_cast<__m256d>(c)) != 0;
+}
+
+[[gnu::always_inline]] inline bool all_lanes(Mask4 c) {
+  return _mm256_movemask_pd(reinterpret_cast<__m256d>(c)) == 0xf;
+}
+#endif  // __AVX__
 
 }  // namespace granudrag::dem

@@ -112,7 +112,12 @@ constexpr bool kVectorisedLoops = false;
 // Implicit Coulomb friction with velocity budget `budget` = mu_b g h: the
 // disk stops exactly when |v| <= budget, else |v| loses budget. Both
 // outcomes are computed and selected (a resting disk's discarded scale may
-// be NaN, 0/0 at v = 0 and mu_b = 0), so the kick loops have no branch.
+// be NaN, 0/0 at v = 0 and mu_b = 0), so the kick loops have no branch
+// from disk to disk. On a group of lanes (Lane2, Lane4) one branch skips the
+// square root and division when every disk of the group stays stuck: the
+// selects would give zeros there. A bed at rest is stuck nearly everywhere
+// (93% of the disks of the 64k bed of bench_scaling), and its disks, in cell
+// order, stick in runs, which the predictor follows.
 template <class V>
 [[gnu::always_inline]] inline void bottom_friction_stick(V& vx, V& vy, double budget) {
   const V s2 = vx * vx + vy * vy;
@@ -121,6 +126,13 @@ template <class V>
     if (stuck) {  // scalar code: skip the square root and division
       vx = 0.0;
       vy = 0.0;
+      return;
+    }
+  }
+  if constexpr (!std::is_same_v<V, double>) {
+    if (all_lanes(stuck)) {
+      vx = V{};
+      vy = V{};
       return;
     }
   }
@@ -405,6 +417,21 @@ template <class F>
   } else {
     return std::make_pair(loop(0.0, i0, i1), decltype(loop(0.0, i0, i1)){});
   }
+}
+
+// As split_lanes, but the x86-64-v3 build runs the bulk on Lane4 (four
+// disks per iteration, written out so that a group can branch: see
+// bottom_friction_stick) and the last one to three disks on double.
+template <class F>
+[[gnu::always_inline]] inline auto split_wide_lanes(std::int32_t i0, std::int32_t i1, F&& loop) {
+#if defined(__AVX2__)
+  const std::int32_t mid = i0 + ((i1 - i0) & ~3);
+  const auto a = loop(Lane4{}, i0, mid);
+  const auto b = loop(0.0, mid, i1);
+  return std::make_pair(a, b);
+#else
+  return split_lanes(i0, i1, loop);
+#endif
 }
 
 std::string num(double v) {
@@ -1620,15 +1647,16 @@ void Simulation::Impl::gather_kick(std::int32_t i0, std::int32_t i1, ThreadSlot&
   int bad = 0;
   auto run = [&](auto ah) {
     dispatch_kick(p.bottom_friction, has_external, [&](auto law, auto ext) {
-      const auto [a, b] = split_lanes(i0, i_end, [&](auto v, std::int32_t j0, std::int32_t j1) {
-        return kick_loop<decltype(law)::value, decltype(ext)::value, kRot, decltype(ah)::value,
-                         decltype(v)>(
-            j0, j1, fx.data(), fy.data(), ST, ext_fx.data(), ext_fy.data(), inv_mass.data(),
-            vhx.data(), vhy.data(), vpx.data(), vpy.data(), vx.data(), vy.data(), radius.data(),
-            kRot ? omh.data() : nullptr, kRot ? omp.data() : nullptr,
-            kRot ? inv_inertia.data() : nullptr, kRot ? torque.data() : nullptr,
-            kRot ? omega.data() : nullptr, hdt, mu_g);
-      });
+      const auto [a, b] =
+          split_wide_lanes(i0, i_end, [&](auto v, std::int32_t j0, std::int32_t j1) {
+            return kick_loop<decltype(law)::value, decltype(ext)::value, kRot, decltype(ah)::value,
+                             decltype(v)>(
+                j0, j1, fx.data(), fy.data(), ST, ext_fx.data(), ext_fy.data(), inv_mass.data(),
+                vhx.data(), vhy.data(), vpx.data(), vpy.data(), vx.data(), vy.data(), radius.data(),
+                kRot ? omh.data() : nullptr, kRot ? omp.data() : nullptr,
+                kRot ? inv_inertia.data() : nullptr, kRot ? torque.data() : nullptr,
+                kRot ? omega.data() : nullptr, hdt, mu_g);
+          });
       bad = a | b;
     });
   };
