@@ -14,8 +14,9 @@
 // 4e7 / N), so that the small systems do not run for a few hundredths of a
 // second), three times in a row, and the best of the three is reported.
 //
-//   bench_scaling [max_N] [steps] [threads]
-//     defaults 256000, at least 1000 timed steps (after 500 warm-up steps), 1 thread
+//   bench_scaling [max_N] [steps] [threads] [min_N]
+//     defaults 256000, at least 1000 timed steps (after 500 warm-up steps), 1 thread,
+//     from N = 1000 (min_N = max_N runs one size, to interleave two builds at it)
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -46,11 +47,13 @@ int main(int argc, char** argv) {
   const std::int64_t max_n = argc > 1 ? std::atoll(argv[1]) : 256000;
   const long steps = argc > 2 ? std::atol(argv[2]) : 1000;
   const int threads = argc > 3 ? std::atoi(argv[3]) : 1;
+  const std::int64_t min_n = argc > 4 ? std::atoll(argv[4]) : 0;
   std::printf("%8s %8s %9s %7s %10s %8s %12s %14s %12s %10s %10s\n", "N", "Lx [d]", "Ly [d]", "phi",
               "pack [s]", "steps", "best run [s]", "p-steps/s", "B/particle", "builds/1k",
               "draws/1k");
   for (std::int64_t n : {1000, 4000, 16000, 64000, 256000}) {
     if (n > max_n) break;
+    if (n < min_n) continue;
     const dem::Scene scene = bench::size_model_scene(n);
     const double rss0 = peak_rss_mib();
 
