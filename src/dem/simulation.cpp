@@ -61,12 +61,16 @@
 // outcomes that vary from element to element (touching, sliding, stuck on
 // the bottom, wrapped across the boundary) are mask selects (dem/select.h).
 // The pair loop runs flat over the pairs of the half list. With
-// GRANUDRAG_ARCH=x86-64-v3 the compiler vectorises all three, four elements
-// per instruction. The portable build (SSE2 only) runs them on Lane2, two
-// elements per instruction, written out since the compiler does not
-// vectorise the pair loop's indexed loads there (dem/lanes.h). Each lane
-// does the arithmetic of one element in the same order, so the bits are
-// those of a one-element-at-a-time loop in every build.
+// GRANUDRAG_ARCH=x86-64-v3 the compiler vectorises the pair loop and the
+// kick + drift, four elements per instruction, and the second kick runs on
+// Lane4, written out so that a group of four disks that all stay stuck on
+// the bottom can skip the friction's square root and division (one branch
+// per group, bottom_friction_stick). The portable build (SSE2 only) runs
+// all three on Lane2, two elements per instruction, written out since the
+// compiler does not vectorise the pair loop's indexed loads there
+// (dem/lanes.h). Each lane does the arithmetic of one element in the same
+// order, so the bits are those of a one-element-at-a-time loop in every
+// build.
 #include "dem/simulation.h"
 
 #include <omp.h>
