@@ -364,10 +364,11 @@ int kick_loop(std::int32_t i0, std::int32_t i1, const double* __restrict fx,
               double* __restrict torque, double* __restrict omega, const double h,
               const double friction) {
   int bad = 0;
-  [[maybe_unused]] decltype(V{} > V{}) lane_bad{};  // Lane2: the lanes that tripped
+  [[maybe_unused]] decltype(V{} > V{}) lane_bad{};  // Lane2, Lane4: the lanes that tripped
   // As in kick_drift_loop: each iteration touches only element i of each
-  // array (without this the compiler stops at its limit of run-time alias
-  // checks for the forms that also kick ahead, and leaves them scalar).
+  // array. On double (the x86-64-v3 build's last disks of a share, which
+  // the compiler vectorises) the compiler otherwise stops at its limit of
+  // run-time alias checks for the forms that also kick ahead.
 #pragma GCC ivdep
   for (std::int32_t i = i0; i < i1; i += kLanes<V>) {
     const V sx = load<V>(fx + i), sy = load<V>(fy + i);
@@ -378,8 +379,7 @@ int kick_loop(std::int32_t i0, std::int32_t i1, const double* __restrict fx,
     if constexpr (!kAhead) {
       store(vx + i, nvx);
       store(vy + i, nvy);
-    }
-    if constexpr (kAhead) {
+    } else {
       V hx = nvx, hy = nvy;
       first_kick<kLaw>(i, hx, hy, ax, ay, h, friction, vhx, vhy, vpx, vpy);
     }
@@ -390,8 +390,7 @@ int kick_loop(std::int32_t i0, std::int32_t i1, const double* __restrict fx,
       if constexpr (!kAhead) {
         store(torque + i, tq);
         store(omega + i, om);
-      }
-      if constexpr (kAhead) {
+      } else {
         const V a = tq * iin;
         const V oh = om + h * a;
         store(omh + i, oh);
