@@ -1366,31 +1366,45 @@ int disk_pair_loop(std::int32_t q0, std::int32_t q1, const std::int32_t* __restr
 //   sum (a sum that starts at +0.0 is never -0.0). It reads more than the
 //   loops do, and is slower than they are while the predictor holds the
 //   sequence.
+// The gathered pair forces of disk i over the pairs of `list`, in the
+// gather's order: its partner pairs (ascending owner), negated, then its own
+// row. slot(q) is the pair-force slot of list pair q. The one sum both
+// gathers over lists run, so their orders cannot differ.
+template <bool kRot, class Slot>
+[[gnu::always_inline]] inline void gather_disk(std::int32_t i, const HalfList& list, Slot slot,
+                                               const double* __restrict PFX,
+                                               const double* __restrict PFY,
+                                               const double* __restrict PFT, double* __restrict fx,
+                                               double* __restrict fy, double* __restrict st) {
+  const std::int32_t* rs = list.row_start.data();
+  const std::int32_t* is = list.in_start.data();
+  const std::int32_t* ip = list.in_pair.data();
+  double sx = 0.0, sy = 0.0, t = 0.0;
+  for (std::int32_t q = is[i]; q < is[i + 1]; ++q) {
+    const std::int32_t e = slot(ip[q]);
+    sx -= PFX[e];
+    sy -= PFY[e];
+    if constexpr (kRot) t += PFT[e];
+  }
+  for (std::int32_t q = rs[i]; q < rs[i + 1]; ++q) {
+    const std::int32_t e = slot(q);
+    sx += PFX[e];
+    sy += PFY[e];
+    if constexpr (kRot) t += PFT[e];
+  }
+  fx[i] = sx;
+  fy[i] = sy;
+  if constexpr (kRot) st[i] = t;
+}
+
 template <bool kRot>
 void gather_loops(std::int32_t i0, std::int32_t i1, const HalfList& list,
                   const double* __restrict PFX, const double* __restrict PFY,
                   const double* __restrict PFT, double* __restrict fx, double* __restrict fy,
                   double* __restrict st) {
-  const std::int32_t* rs = list.row_start.data();
-  const std::int32_t* is = list.in_start.data();
-  const std::int32_t* ip = list.in_pair.data();
-  for (std::int32_t i = i0; i < i1; ++i) {
-    double sx = 0.0, sy = 0.0, t = 0.0;
-    for (std::int32_t q = is[i]; q < is[i + 1]; ++q) {
-      const std::int32_t pp = ip[q];
-      sx -= PFX[pp];
-      sy -= PFY[pp];
-      if constexpr (kRot) t += PFT[pp];
-    }
-    for (std::int32_t pp = rs[i]; pp < rs[i + 1]; ++pp) {
-      sx += PFX[pp];
-      sy += PFY[pp];
-      if constexpr (kRot) t += PFT[pp];
-    }
-    fx[i] = sx;
-    fy[i] = sy;
-    if constexpr (kRot) st[i] = t;
-  }
+  for (std::int32_t i = i0; i < i1; ++i)
+    gather_disk<kRot>(
+        i, list, [](std::int32_t q) { return q; }, PFX, PFY, PFT, fx, fy, st);
 }
 
 template <bool kRot>
@@ -1523,22 +1537,10 @@ int Simulation::Impl::far_pair_forces(std::int32_t k0, std::int32_t k1, ThreadSl
 // +0.0, which changes no sum).
 template <bool kRot>
 void Simulation::Impl::gather_all_pairs(std::int32_t i) {
-  double sx = 0.0, sy = 0.0, t = 0.0;
-  for (std::int32_t a = cand_list.in_start[i]; a < cand_list.in_start[i + 1]; ++a) {
-    const std::int32_t e = cand_slot[cand_list.in_pair[a]];
-    sx -= pfx[e];
-    sy -= pfy[e];
-    if constexpr (kRot) t += pft[e];
-  }
-  for (std::int32_t q = cand_list.row_start[i]; q < cand_list.row_start[i + 1]; ++q) {
-    const std::int32_t e = cand_slot[q];
-    sx += pfx[e];
-    sy += pfy[e];
-    if constexpr (kRot) t += pft[e];
-  }
-  fx[i] = sx;
-  fy[i] = sy;
-  if constexpr (kRot) spin_sum[i] = t;
+  const std::int32_t* slot = cand_slot.data();
+  gather_disk<kRot>(
+      i, cand_list, [slot](std::int32_t q) { return slot[q]; }, pfx.data(), pfy.data(),
+      kRot ? pft.data() : nullptr, fx.data(), fy.data(), kRot ? spin_sum.data() : nullptr);
 }
 
 // The intruder contacts of the disks [i0, i1) (a thread's share: the
