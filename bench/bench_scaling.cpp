@@ -10,6 +10,14 @@
 // by N (sizes run in increasing order, so each one raises the peak); and
 // the candidate-list builds and contact-list draws per 1000 steps.
 //
+// After the table, the machine's own rate at each N: one core streaming
+// through as many bytes as the engine holds for that N (600 per particle),
+// nine arrays of doubles, eight read and one written per element, best
+// pass, in GB/s (after every simulation, so that its arrays do not enter the
+// memory column). A loop that does nothing but stream shows how much slower
+// the memory gets as the data outgrow each cache; the engine, which also
+// computes, slows by less where its arithmetic bounds it.
+//
 // Each size is timed on at least 4e7 particle-steps (steps = max(steps,
 // 4e7 / N), so that the small systems do not run for a few hundredths of a
 // second), three times in a row, and the best of the three is reported.
@@ -23,6 +31,8 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
+#include <vector>
 
 #include "dem/dem.h"
 #include "size_scene.h"
@@ -41,6 +51,36 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// out[i] = the sum of the eight inputs at i.
+void stream_pass(std::size_t n, double* __restrict out, const double* __restrict a,
+                 const double* __restrict b, const double* __restrict c, const double* __restrict d,
+                 const double* __restrict e, const double* __restrict f, const double* __restrict g,
+                 const double* __restrict h) {
+  for (std::size_t i = 0; i < n; ++i)
+    out[i] = a[i] + b[i] + c[i] + d[i] + e[i] + f[i] + g[i] + h[i];
+}
+
+// GB/s (bytes read and written per second) of stream_pass over `bytes` of
+// data in all, best of at least five passes and about 2e9 bytes.
+double stream_rate(double bytes) {
+  constexpr int kArrays = 9;
+  const auto n =
+      std::max<std::size_t>(1024, static_cast<std::size_t>(bytes / (kArrays * sizeof(double))));
+  std::vector<std::vector<double>> v(kArrays, std::vector<double>(n));
+  for (int k = 0; k < kArrays; ++k)
+    for (std::size_t i = 0; i < n; ++i) v[k][i] = 1e-3 * double(i) + k;
+  const int passes = std::max(5, static_cast<int>(2e9 / (double(n) * kArrays * sizeof(double))));
+  double best = std::numeric_limits<double>::infinity();
+  for (int p = 0; p < passes; ++p) {
+    const auto t0 = std::chrono::steady_clock::now();
+    stream_pass(n, v[0].data(), v[1].data(), v[2].data(), v[3].data(), v[4].data(), v[5].data(),
+                v[6].data(), v[7].data(), v[8].data());
+    best = std::min(best, seconds_since(t0));
+  }
+  if (v[0][n / 2] < 0) std::printf("?");  // keeps the passes
+  return double(n) * kArrays * sizeof(double) / best / 1e9;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -51,6 +91,7 @@ int main(int argc, char** argv) {
   std::printf("%8s %8s %9s %7s %10s %8s %12s %14s %12s %10s %10s\n", "N", "Lx [d]", "Ly [d]", "phi",
               "pack [s]", "steps", "best run [s]", "p-steps/s", "B/particle", "builds/1k",
               "draws/1k");
+  std::vector<std::int64_t> sizes;
   for (std::int64_t n : {1000, 4000, 16000, 64000, 256000}) {
     if (n > max_n) break;
     if (n < min_n) continue;
@@ -81,6 +122,7 @@ int main(int argc, char** argv) {
     const double bytes = (peak_rss_mib() - rss0) * 1024.0 * 1024.0 / particles;
     // List upkeep over the three timed runs, per 1000 steps.
     const double per_k = 1000.0 / (3.0 * double(timed));
+    sizes.push_back(static_cast<std::int64_t>(packed.state.size()));
     std::printf("%8lld %8.0f %9.2f %7.4f %10.2f %8ld %12.3f %14.4g %12.0f %10.1f %10.1f\n",
                 static_cast<long long>(n), scene.lx, scene.ly, packed.phi, pack_s, timed, run_s,
                 particles * double(timed) / run_s, bytes,
@@ -88,5 +130,9 @@ int main(int argc, char** argv) {
                 per_k * double(sim.contact_list_draws() - draws0));
     std::fflush(stdout);
   }
+  std::printf("one core streaming through 600 bytes per particle (8 arrays read, 1 written):\n");
+  for (const std::int64_t n : sizes)
+    std::printf("%8lld particles, %6.1f MB: %6.1f GB/s\n", static_cast<long long>(n),
+                600e-6 * double(n), stream_rate(600.0 * double(n)));
   return 0;
 }
