@@ -51,6 +51,10 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// The bytes per particle the streaming reference runs through: about what
+// the engine holds (the memory column, 575-601 from 4k on).
+constexpr double kStreamBytesPerParticle = 600.0;
+
 // out[i] = the sum of the eight inputs at i.
 void stream_pass(std::size_t n, double* __restrict out, const double* __restrict a,
                  const double* __restrict b, const double* __restrict c, const double* __restrict d,
@@ -130,9 +134,12 @@ int main(int argc, char** argv) {
                 per_k * double(sim.contact_list_draws() - draws0));
     std::fflush(stdout);
   }
-  std::printf("one core streaming through 600 bytes per particle (8 arrays read, 1 written):\n");
-  for (const std::int64_t n : sizes)
-    std::printf("%8lld particles, %6.1f MB: %6.1f GB/s\n", static_cast<long long>(n),
-                600e-6 * double(n), stream_rate(600.0 * double(n)));
+  std::printf("one core streaming through %.0f bytes per particle (8 arrays read, 1 written):\n",
+              kStreamBytesPerParticle);
+  for (const std::int64_t n : sizes) {
+    const double bytes = kStreamBytesPerParticle * double(n);
+    std::printf("%8lld particles, %6.1f MB: %6.1f GB/s\n", static_cast<long long>(n), 1e-6 * bytes,
+                stream_rate(bytes));
+  }
   return 0;
 }
