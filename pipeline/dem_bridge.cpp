@@ -1,5 +1,6 @@
 #include "pipeline/dem_bridge.h"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace granudrag::pipeline {
@@ -132,6 +133,24 @@ dem::State get_state(const io::ArtifactData& in, const std::string& prefix) {
     throw std::runtime_error("artifact state: spring arrays differ in length");
   for (std::size_t k = 0; k < si.size(); ++k) s.springs.push_back({si[k], sj[k], sxi[k]});
   return s;
+}
+
+std::vector<std::vector<analysis::SurfaceContact>> intruder_surface_contacts(
+    const dem::State& st, const std::vector<dem::ContactRecord>& contacts, int n_intruders) {
+  const std::size_t n = st.size();
+  if (n_intruders < 0 || static_cast<std::size_t>(n_intruders) > n)
+    throw std::invalid_argument("intruder_surface_contacts: more intruders than particles");
+  const std::size_t first = n - static_cast<std::size_t>(n_intruders);
+  std::vector<std::vector<analysis::SurfaceContact>> out(static_cast<std::size_t>(n_intruders));
+  for (const dem::ContactRecord& c : contacts) {
+    const auto i = static_cast<std::size_t>(c.i);
+    if (i < first || st.kind[i] != static_cast<std::int32_t>(dem::Kind::Intruder)) continue;
+    const double L = std::hypot(c.branch_x, c.branch_y);
+    const double nx = c.branch_x / L, ny = c.branch_y / L;  // from disk j to the intruder
+    const double arm = st.radius[i] - 0.5 * c.overlap;      // intruder centre to contact point
+    out[i - first].push_back({-arm * nx, -arm * ny, c.fx, c.fy});
+  }
+  return out;
 }
 
 dem::Progress progress_of(const StageContext& ctx, const std::string& unit) {

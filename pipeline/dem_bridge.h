@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/surface_traction.h"
 #include "dem/dem.h"
 #include "io/artifact_file.h"
 #include "pipeline/stage.h"
@@ -26,6 +27,15 @@ dem::DynamicsParams dynamics_from(const StageContext& ctx, const dem::Scene& sce
 
 void put_state(io::ArtifactData& out, const std::string& prefix, const dem::State& s);
 dem::State get_state(const io::ArtifactData& in, const std::string& prefix);
+
+// The contact forces on each intruder as surface contacts (analysis/
+// surface_traction.h), index k = 0 .. n_intruders - 1 in id order (for two
+// intruders: 0 the lower at -Delta/2, 1 the upper at +Delta/2). The point of
+// a contact is where its bond segments end, r_j + (r_j - overlap/2) n with n
+// the unit vector from disk j to the intruder, i.e. -(R - overlap/2) n from
+// the intruder's centre; the force is the one on the intruder.
+std::vector<std::vector<analysis::SurfaceContact>> intruder_surface_contacts(
+    const dem::State& st, const std::vector<dem::ContactRecord>& contacts, int n_intruders);
 
 // A dem::Progress that forwards to the task's progress line.
 dem::Progress progress_of(const StageContext& ctx, const std::string& unit = "steps");

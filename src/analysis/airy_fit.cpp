@@ -26,7 +26,9 @@ AiryFourierMatrix airy_fourier_matrix(double a, double rho, int n_nodes) {
         const double v = comp[c] * w[k] / std::numbers::pi;
         for (int n = 0; n <= kAiryOrder; ++n) {
           M(airy_fourier_row(static_cast<AiryComponent>(c), true, n), i) += v * std::cos(n * t[k]);
-          if (n > 0) M(airy_fourier_row(static_cast<AiryComponent>(c), false, n), i) += v * std::sin(n * t[k]);
+          if (n > 0)
+            M(airy_fourier_row(static_cast<AiryComponent>(c), false, n), i) +=
+                v * std::sin(n * t[k]);
         }
       }
     }
@@ -46,9 +48,12 @@ AiryFitMatrix airy_fit_matrix(const AiryFourierMatrix& M) {
   return out;
 }
 
-AiryFitMatrix airy_fit_matrix(const Bipolar& geo) { return airy_fit_matrix(airy_fourier_matrix(geo.a(), geo.rho0())); }
+AiryFitMatrix airy_fit_matrix(const Bipolar& geo) {
+  return airy_fit_matrix(airy_fourier_matrix(geo.a(), geo.rho0()));
+}
 
-AirySurfaceVector airy_surface_vector(const FourierSeries& rr, const FourierSeries& rt, const FourierSeries& tt) {
+AirySurfaceVector airy_surface_vector(const FourierSeries& rr, const FourierSeries& rt,
+                                      const FourierSeries& tt) {
   if (rr.order() < kAiryOrder || rt.order() < kAiryOrder || tt.order() < kAiryOrder) {
     throw std::invalid_argument("airy_surface_vector: series of order >= 8 needed");
   }
@@ -62,7 +67,8 @@ AirySurfaceVector airy_surface_vector(const FourierSeries& rr, const FourierSeri
   return v;
 }
 
-AiryFitResult airy_fit_solve(const AiryFitMatrix& C, const AirySurfaceVector& Sigma, const AiryFitOptions& opt) {
+AiryFitResult airy_fit_solve(const AiryFitMatrix& C, const AirySurfaceVector& Sigma,
+                             const AiryFitOptions& opt) {
   AiryFitResult res;
   Eigen::VectorXd scale = Eigen::VectorXd::Ones(kAiryUnknowns);
   if (opt.column_scaling) {
@@ -92,25 +98,29 @@ AiryFitResult airy_fit_solve(const AiryFitMatrix& C, const AirySurfaceVector& Si
   return res;
 }
 
-AiryFitResult airy_fit(const Bipolar& geo, const FourierSeries& rr, const FourierSeries& rt, const FourierSeries& tt,
-                       const AiryFitOptions& opt) {
+AiryFitResult airy_fit(const Bipolar& geo, const FourierSeries& rr, const FourierSeries& rt,
+                       const FourierSeries& tt, const AiryFitOptions& opt) {
   return airy_fit_solve(airy_fit_matrix(geo), airy_surface_vector(rr, rt, tt), opt);
 }
 
 AiryFitResult airy_fit_from_samples(const Bipolar& geo, const std::vector<double>& theta,
-                                    const std::vector<BipolarStress>& samples, const AiryFitOptions& opt) {
-  if (samples.size() != theta.size()) throw std::invalid_argument("airy_fit_from_samples: size mismatch");
+                                    const std::vector<BipolarStress>& samples,
+                                    const AiryFitOptions& opt) {
+  if (samples.size() != theta.size())
+    throw std::invalid_argument("airy_fit_from_samples: size mismatch");
   std::vector<double> rr(theta.size()), rt(theta.size()), tt(theta.size());
   for (std::size_t k = 0; k < theta.size(); ++k) {
     rr[k] = samples[k].rr;
     rt[k] = samples[k].rt;
     tt[k] = samples[k].tt;
   }
-  return airy_fit(geo, fourier_least_squares(theta, rr, kAiryOrder), fourier_least_squares(theta, rt, kAiryOrder),
+  return airy_fit(geo, fourier_least_squares(theta, rr, kAiryOrder),
+                  fourier_least_squares(theta, rt, kAiryOrder),
                   fourier_least_squares(theta, tt, kAiryOrder), opt);
 }
 
-CartesianStressField airy_reconstruct(const AiryCoefficients& X, const Bipolar& geo, const Grid2D& grid) {
+CartesianStressField airy_reconstruct(const AiryCoefficients& X, const Bipolar& geo,
+                                      const Grid2D& grid) {
   CartesianStressField f;
   f.grid = grid;
   f.xx.resize(grid.size());
@@ -126,6 +136,23 @@ CartesianStressField airy_reconstruct(const AiryCoefficients& X, const Bipolar& 
     }
   }
   return f;
+}
+
+std::vector<int> comparison_region(const Grid2D& grid, const Bipolar& geo, double half_size,
+                                   double surface_band, RegionSide side) {
+  std::vector<int> region(grid.size(), 0);
+  const double Delta = geo.Delta(), R = 0.5 * geo.D();
+  for (int j = 0; j < grid.ny; ++j)
+    for (int i = 0; i < grid.nx; ++i) {
+      const double x = grid.x(i), y = grid.y(j);
+      const double r_up = std::hypot(x, y - 0.5 * Delta), r_lo = std::hypot(x, y + 0.5 * Delta);
+      bool in = std::fabs(x) <= half_size && std::fabs(y) <= half_size &&
+                r_up >= R + surface_band && r_lo >= R + surface_band;
+      if (side == RegionSide::Front) in = in && x > 0.0;
+      if (side == RegionSide::Rear) in = in && x < 0.0;
+      region[static_cast<std::size_t>(j) * grid.nx + i] = in ? 1 : 0;
+    }
+  return region;
 }
 
 }  // namespace granudrag::analysis

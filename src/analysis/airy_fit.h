@@ -72,16 +72,17 @@ AiryFitMatrix airy_fit_matrix(const Bipolar& geo);
 
 /// Sigma_surf from Fourier series of the three surface stresses (order >= 8;
 /// only n <= 8 are used).
-AirySurfaceVector airy_surface_vector(const FourierSeries& rr, const FourierSeries& rt, const FourierSeries& tt);
+AirySurfaceVector airy_surface_vector(const FourierSeries& rr, const FourierSeries& rt,
+                                      const FourierSeries& tt);
 
 /// Result of the fit.
 struct AiryFitResult {
   AiryCoefficients X = AiryCoefficients::Zero();
-  double cond = 0.0;         ///< 2-norm condition number of C (SVD)
-  double cond_scaled = 0.0;  ///< 2-norm condition number of C after column equilibration
-  int rank = 0;              ///< numerical rank of the scaled C (threshold rank_tol * s_max)
-  double residual = 0.0;     ///< |C X - Sigma| / |Sigma| (0 when Sigma = 0)
-  Eigen::VectorXd singular_values;         ///< of C, descending
+  double cond = 0.0;                ///< 2-norm condition number of C (SVD)
+  double cond_scaled = 0.0;         ///< 2-norm condition number of C after column equilibration
+  int rank = 0;                     ///< numerical rank of the scaled C (threshold rank_tol * s_max)
+  double residual = 0.0;            ///< |C X - Sigma| / |Sigma| (0 when Sigma = 0)
+  Eigen::VectorXd singular_values;  ///< of C, descending
   Eigen::VectorXd singular_values_scaled;  ///< of the scaled C, descending
 };
 
@@ -92,12 +93,13 @@ struct AiryFitOptions {
 
 /// Solve C X = Sigma (paper: X = C^-1 Sigma_surf) via SVD of the
 /// column-equilibrated C; minimum-norm least squares if rank deficient.
-AiryFitResult airy_fit_solve(const AiryFitMatrix& C, const AirySurfaceVector& Sigma, const AiryFitOptions& opt = {});
+AiryFitResult airy_fit_solve(const AiryFitMatrix& C, const AirySurfaceVector& Sigma,
+                             const AiryFitOptions& opt = {});
 
 /// All in one: Fourier series of the surface stresses of the upper intruder
 /// (functions of vartheta) -> X, using C built from the exact stresses.
-AiryFitResult airy_fit(const Bipolar& geo, const FourierSeries& rr, const FourierSeries& rt, const FourierSeries& tt,
-                       const AiryFitOptions& opt = {});
+AiryFitResult airy_fit(const Bipolar& geo, const FourierSeries& rr, const FourierSeries& rt,
+                       const FourierSeries& tt, const AiryFitOptions& opt = {});
 
 /// All in one from DEM-style samples: surface stresses of the upper intruder
 /// (bipolar components, e.g. from surface_ring_stress in coarse_grain.h) at
@@ -107,7 +109,8 @@ AiryFitResult airy_fit(const Bipolar& geo, const FourierSeries& rr, const Fourie
 /// an order-8 least-squares fit of samples aliases slightly; see
 /// docs/airy-fit.md.
 AiryFitResult airy_fit_from_samples(const Bipolar& geo, const std::vector<double>& theta,
-                                    const std::vector<BipolarStress>& samples, const AiryFitOptions& opt = {});
+                                    const std::vector<BipolarStress>& samples,
+                                    const AiryFitOptions& opt = {});
 
 /// Cartesian stress field on a grid (compression positive; NaN inside an
 /// intruder).
@@ -118,6 +121,18 @@ struct CartesianStressField {
 
 /// Reconstructed field sigma_xx, sigma_xy, sigma_yy of X on grid
 /// (airy_stress_cartesian at every node).
-CartesianStressField airy_reconstruct(const AiryCoefficients& X, const Bipolar& geo, const Grid2D& grid);
+CartesianStressField airy_reconstruct(const AiryCoefficients& X, const Bipolar& geo,
+                                      const Grid2D& grid);
+
+/// Which side of the pair a comparison region covers.
+enum class RegionSide { Both, Front, Rear };
+
+/// Nodes of grid where a model field is compared with the simulation: the
+/// square |x|, |y| <= half_size around the pair, without the band of width
+/// surface_band around either intruder surface (distance from a centre
+/// >= D/2 + surface_band); Front keeps x > 0 (ahead of the pair, the drag
+/// pulls along +x), Rear x < 0. 1 at a node of the region, 0 elsewhere.
+std::vector<int> comparison_region(const Grid2D& grid, const Bipolar& geo, double half_size,
+                                   double surface_band, RegionSide side = RegionSide::Both);
 
 }  // namespace granudrag::analysis

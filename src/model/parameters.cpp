@@ -143,7 +143,17 @@ io::Schema build() {
   s.add(integer("stress.surface_angles", 64, "1", closed(17, 4096),
                 "bipolar angles on the ring around each intruder (uniform in vartheta)"));
   s.add(real("stress.surface_offset", 0.5, "d", closed(0.0, 10.0),
-             "distance of the surface ring from the intruder surface"));
+             "distance from the intruder surface of the ring where sigma_vartheta_vartheta is "
+             "read from the coarse-grained field (a second ring at twice it gives its spread)"));
+  s.add(real("stress.surface_width", 2.0, "d", closed(0.5, 10.0),
+             "width w of the arc kernel exp(-s^2/w^2)/(sqrt(pi) w) that spreads each intruder "
+             "contact force along the surface into a traction"));
+  s.add(real("stress.drift_tolerance", 0.05, "d", closed(1e-6, 10.0),
+             "a seed is static when its intruders move less than this over the averaging "
+             "window (stress.frames x stress.frame_interval); only static seeds are averaged"));
+  s.add(real("stress.settle_max_time", 20000.0, "sqrt(m/k_n)", closed(0.0, 1e7),
+             "longest settling after the drag run, in windows of the averaging length, before "
+             "a seed that never holds still is reported as creeping"));
   s.add(integer("fit.order", 8, "1", closed(8, 8),
                 "highest Fourier order of the surface stresses and of Eq. (chi) (the paper's 8)"));
   s.add(real("fit.rank_tol", 1e-13, "1", open_open(0.0, 1.0),
@@ -152,7 +162,7 @@ io::Schema build() {
   s.add(real("fit.max_cond", 1e8, "1", Range{1.0, std::nullopt, false, false},
              "largest 2-norm condition number of the column-scaled C accepted"));
   s.add(real("fit.region_half_size", 25.0, "d", positive(),
-             "L2 errors over the square |x|, |y| <= this around the pair"));
+             "model amplitudes (lambda) over the square |x|, |y| <= this around the pair"));
   s.add(real("fit.surface_band", 2.0, "d", non_negative(),
              "... excluding points closer than this to either intruder surface"));
   // --- figures (style of figures/; each figure stage reads only its own keys and figures.*)
