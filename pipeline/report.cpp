@@ -8,6 +8,7 @@
 //   F-V orderings   the steady points of fig2_delta, fig2_phi, figA1_three
 //                   (Figs. 2, A.1), grouped like the figures: one series per
 //                   (N_intruder, Delta, phi), one point per force
+//   static scene    the stress point of stress_fields (its seeds at rest)
 //   Airy fit, lift  the fit point of stress_fields (Figs. 6-9), and the lift
 //                   of the moving steady runs
 // Every comparison of two speeds uses the steady means and their standard
@@ -67,8 +68,10 @@ class ReportContextStage final : public Stage {
 constexpr const char* kLiftNote =
     "Lift: positive = attraction toward the other intruder. Stuck pair: `lift/direct` of the "
     "stress_fields fit artifact (contact forces on each intruder averaged over the frames and "
-    "seeds; ± the standard error over seeds from `lift/direct_seed`), the setting of the "
-    "paper's Fig. 9. Moving pair: the `lift` of every moving steady run of fig2_delta and "
+    "the static seeds; ± the standard error over seeds from `lift/direct_seed`), the setting "
+    "of the paper's Fig. 9; beside it `lift/surface`, the same force as the integral of the "
+    "surface stresses fed to the fit (the contact tractions through their order-8 series, "
+    "no error stored). Moving pair: the `lift` of every moving steady run of fig2_delta and "
     "fig2_phi, each intruder counted when |lift| exceeds 2 of its standard errors.";
 
 class NullProgress final : public TaskProgress {
@@ -868,54 +871,157 @@ class ReportBuilder {
     }
   }
 
-  // ---- Sec. 3.2, 4: the Airy fit ----
+  // ---- Sec. 3.2, 4: the static scene and the Airy fit ----
+  static std::string paper_minus(const std::string& s) {
+    return !s.empty() && s[0] == '-' ? "−" + s.substr(1) : s;
+  }
+
+  // "a ± e" of an artifact's [value, standard error] pair.
+  static std::string pair_text(const io::ArtifactData& a, const std::string& name, int digits) {
+    const std::vector<double>& v = a.f64(name);
+    return plus_minus(v[0], v.size() > 1 ? v[1] : 0.0, digits);
+  }
+
+  // The static-scene row from the stress artifact (the fit's upstream).
+  void static_scene_row(ReportRow& r, const io::ArtifactData& s) {
+    const std::vector<std::int64_t>& is_static = s.i64("seed/static");
+    const std::vector<double>& drift = s.f64("seed/intruder_drift");
+    const std::vector<double>& settle = s.f64("seed/settle_time");
+    const std::int64_t requested = s.scalar_int("seeds_requested");
+    double max_drift = 0.0, settle_lo = INFINITY, settle_hi = -INFINITY;
+    std::int64_t at_rest = 0;
+    std::vector<std::string> creeping;
+    for (std::size_t i = 0; i < is_static.size(); ++i) {
+      if (is_static[i]) {
+        ++at_rest;
+        max_drift = std::max(max_drift, drift[i]);
+        settle_lo = std::min(settle_lo, settle[i]);
+        settle_hi = std::max(settle_hi, settle[i]);
+      } else {
+        creeping.push_back(sig(drift[i], 2));
+      }
+    }
+    std::string settling = "no settling";
+    if (at_rest > 0 && settle_hi > 0.0)
+      settling = "after " +
+                 (fixed(settle_lo, 0) == fixed(settle_hi, 0)
+                      ? fixed(settle_lo, 0)
+                      : fixed(settle_lo, 0) + "–" + fixed(settle_hi, 0)) +
+                 " t0 of settling";
+    r.ours = std::to_string(at_rest) + " of " + std::to_string(requested) +
+             " seeds at rest: drift ≤ " + sig(max_drift, 2) + " d over the " +
+             fixed(s.scalar("window"), 0) + " t0 window (tolerance " +
+             sig(s.scalar("drift_tolerance"), 2) + " d), " + settling;
+    if (!creeping.empty())
+      r.ours += "; creeping (drift over the last window): " + join(creeping, ", ") + " d";
+    r.ours_value = static_cast<double>(at_rest);
+    r.verdict = at_rest == requested ? "agrees"
+                                     : "differs: " + std::to_string(requested - at_rest) + " of " +
+                                           std::to_string(requested) + " seeds creeping (left out)";
+  }
+
   void fit_rows() {
     const int n = note(
-        "Airy fit: the `fit` artifact of stress_fields (F_drag below yield). E = x1 and B1 = x21 "
-        "of X in units of F_drag/(πd), ± the standard error over the packings (`X_err`); the "
-        "paper's ∓1 are the two-term function it proposes in Sec. 4. \"Next\" is the largest "
-        "|x_i| besides E and B1. L2: relative L2 error of the fitted (35 terms) and of the "
-        "two-term stress field against the DEM field (σxx, σxy, σyy) over the square of half "
-        "side `region_half_size` around the pair, without a band `surface_band` at the "
-        "surfaces. The two-term field underestimates the simulation when the fitted |E|, |B1| "
-        "exceed F_drag/(πd).");
+        "Stress fields and the Airy fit: the `stress` artifact of stress_fields (F_drag below "
+        "yield) and the `fit` artifact made from it. Static scene: each of the `seeds_requested` "
+        "packings settles until its intruders hold still over one averaging window (`window`; "
+        "every intruder moves less than `drift_tolerance`), then is averaged over the next "
+        "window; a seed not at rest within stress.settle_max_time is creeping and left out of "
+        "every average (`seed/static`, `seed/intruder_drift`, `seed/settle_time`). Surface "
+        "stresses: σρρ and σρϑ from the contact forces on each intruder spread along the arc "
+        "(tractions, so they integrate to the contact force), σϑϑ from the bulk coarse-grained "
+        "field on a ring just outside the surface divided by its kernel's material fraction "
+        "there. Both intruders are fitted (the lower mirrored onto the upper surface), and "
+        "their mean, which gives X, the fields and λ. E = x1 and B1 = x21 of X in units of "
+        "F_drag/(πd) and of the intruder's own x load L/(πd) (L = −F_x, its contact force "
+        "along x), ± the standard error over the static packings; the paper's ∓1 are the "
+        "two-term function it proposes in Sec. 4. Force-consistent E: the Airy field's net x "
+        "force 2π tanh(ρ0/2)(E + G) equals the contact force, so E alone (G = 0, as in the "
+        "two-term function) is −L/(2π tanh(ρ0/2)), −1/(2 tanh(ρ0/2)) = −0.866 in units of "
+        "L/(πd) at Δ = 20 d, D = 10 d. B1 rests on the mean of σϑϑ; its value with σϑϑ read "
+        "on the ring at twice the offset is that estimate's systematic spread. \"Next\" is the "
+        "largest |x_i| besides E and B1. Force balance: the integral ∮(σρρ e_ρ + σρϑ e_ϑ) ds "
+        "of the series fed to the fit and the Airy net force, each against the summed contact "
+        "force, for the upper, the lower and the mean fit (the fit stage refuses beyond 1% and "
+        "2%). λ: the least-squares amplitude with model × λ ≈ simulation for σxx, σxy, σyy, "
+        "per packing (mean ± standard error), over the square |x|, |y| ≤ `region_half_size` "
+        "around the pair without a band `surface_band` at the surfaces, split at x = 0 into "
+        "front (x > 0) and rear (x < 0); λ > 1: the model underestimates the simulation. The "
+        "two-term verdict reads the front σxy, the component of the paper's Fig. 8.");
     const std::vector<const Task*> tasks = experiment("stress_fields", "fit");
     const Task* t = tasks.empty() ? nullptr : tasks.front();
+    const Task* st = t ? t->inputs.at("stress") : nullptr;
     const io::ArtifactData* a = t ? load(t) : nullptr;
+    const io::ArtifactData* s = st ? load(st) : nullptr;
+    const std::string force_consistent = "force balance: −π/(2π√((Δ−D)/(Δ+D)))";
+    ReportRow& scene = add("stress.static", "static stress scene",
+                           "F_drag < F_Y: intruders at rest (Sec. 3.2)", kNoValue, n);
     ReportRow& e = add("fit.E", "E/(F_drag/πd)", "−1 (Sec. 4; dominant, Fig. 6)", -1.0, n);
+    ReportRow& el = add("fit.E_load", "E/(L/πd), L the intruder's own x load",
+                        force_consistent + " (not in the paper)", kNoValue, n);
     ReportRow& b = add("fit.B1", "B1/(F_drag/πd)", "+1 (Sec. 4; dominant, Fig. 6)", 1.0, n);
     ReportRow& dom = add("fit.dominant", "E and B1 dominate the spectrum",
                          "only x1 = E and x21 = B1 large (Fig. 6)", kNoValue, n);
-    ReportRow& full = add("fit.l2_full", "L2 error, fitted Airy field",
-                          "\"well reproduced\" (Sec. 3.2, Fig. 7; no number)", kNoValue, n);
-    ReportRow& two = add("fit.l2_two_term", "two-term function against the simulation",
-                         "zeroth-order; magnitude underestimated (Sec. 4, Fig. 8)", kNoValue, n);
+    ReportRow& bal =
+        add("fit.force_balance", "surface stresses and the Airy field balance the contact force",
+            "— (not in the paper)", kNoValue, n);
+    ReportRow& full =
+        add("fit.lambda_fit",
+            "fitted Airy field against the simulation (amplitude λ, model × λ ≈ simulation)",
+            "\"well reproduced\" (Sec. 3.2, Fig. 7; no number)", kNoValue, n);
+    ReportRow& two =
+        add("fit.lambda_two_term", "two-term function against the simulation (λ)",
+            "zeroth order; magnitude underestimated (Sec. 4, Fig. 8, σxy)", kNoValue, n);
     const int ln = note(kLiftNote);
     ReportRow& lift = add("lift.stuck", "lift sign, pair below yield (stress_fields)",
                           "attractive (Sec. 4, Fig. 9)", kNoValue, ln);
-    ReportRow* rows[] = {&e, &b, &dom, &full, &two, &lift};
+    const std::string missing =
+        t ? not_computed() : "not computed (no stress_fields in the config)";
+    if (s) {
+      scene.cost = compute_cost({st}, store_);
+      static_scene_row(scene, *s);
+    } else {
+      scene.verdict = missing;
+    }
+    ReportRow* rows[] = {&e, &el, &b, &dom, &bal, &full, &two, &lift};
     if (!a) {
-      for (ReportRow* r : rows)
-        r->verdict = t ? not_computed() : "not computed (no stress_fields in the config)";
+      for (ReportRow* r : rows) r->verdict = missing;
       return;
     }
     const ComputeCost cost = compute_cost({t}, store_);
     for (ReportRow* r : rows) r->cost = cost;
+
+    // E and B1: the mean fit against the paper, the two intruders beside it.
+    auto coefficient = [&](ReportRow& r, const std::string& name, double paper, int digits,
+                           const std::string& extra) {
+      const std::vector<double>& v = a->f64("mean/" + name);
+      r.ours_value = v[0];
+      r.ours_lo = v[0] - 2.0 * v[1];
+      r.ours_hi = v[0] + 2.0 * v[1];
+      r.ours = plus_minus(v[0], v[1], 3) + " (upper " + pair_text(*a, "upper/" + name, digits) +
+               ", lower " + pair_text(*a, "lower/" + name, digits) + extra + ")";
+      r.verdict = numeric_verdict(r.ours_value, r.ours_lo, r.ours_hi, paper, 0.0);
+    };
+    coefficient(e, "E_over_F_pi", e.paper_value, 2, "");
+    const double E_consistent = a->scalar("E_consistent_over_load_pi");
+    el.paper = force_consistent + " = " + paper_minus(sig(E_consistent, 3)) + " (not in the paper)";
+    el.paper_value = E_consistent;
+    std::string shares;
+    if (s && s->has("forces/load_share") && s->has("forces/load_share_err")) {
+      const std::vector<double>& share = s->f64("forces/load_share");
+      const std::vector<double>& share_err = s->f64("forces/load_share_err");
+      shares = "; x load shares lower " + plus_minus(share[0], share_err[0], 2) + ", upper " +
+               plus_minus(share[1], share_err[1], 2);
+    }
+    coefficient(el, "E_over_load_pi", E_consistent, 3, shares);
+    coefficient(b, "B1_over_F_pi", b.paper_value, 2,
+                "; σϑϑ at twice the ring offset: " + sig(a->scalar("mean/B1_over_F_pi_far"), 3));
+
+    // The spectrum.
     const double unit = t->config.real("drag.force") / std::numbers::pi;
     const std::vector<double>& X = a->f64("X");
     const std::vector<double>& X_err = a->f64("X_err");
     const int iE = analysis::airy_index::E, iB1 = analysis::airy_index::B(1);
-    auto coefficient = [&](ReportRow& r, int i) {
-      r.ours_value = X[i] / unit;
-      const double err = X_err[i] / unit;
-      r.ours = plus_minus(r.ours_value, err, 3);
-      r.ours_lo = r.ours_value - 2.0 * err;
-      r.ours_hi = r.ours_value + 2.0 * err;
-      r.verdict = numeric_verdict(r.ours_value, r.ours_lo, r.ours_hi, r.paper_value, 0.0);
-    };
-    coefficient(e, iE);
-    coefficient(b, iB1);
-
     int next = -1;
     for (int i = 0; i < static_cast<int>(X.size()); ++i) {
       if (i == iE || i == iB1) continue;
@@ -933,30 +1039,68 @@ class ReportBuilder {
         ratio > 1.0 ? (beyond_errors ? "agrees" : "agrees (not beyond 2σ)")
                     : "differs: " + std::string(analysis::airy_index::name(next)) + " is as large";
 
-    const std::vector<double>& l2 = a->f64("l2/full");
-    const std::vector<double>& l2_two = a->f64("l2/two_term");
-    const std::string region = " (|x|, |y| ≤ " + sig(a->scalar("region_half_size")) + "d)";
-    full.ours =
-        "σxx " + fixed(l2[0], 2) + ", σxy " + fixed(l2[1], 2) + ", σyy " + fixed(l2[2], 2) + region;
-    full.verdict = "— (no number in the paper)";
-    two.ours = "L2 σxx " + fixed(l2_two[0], 2) + ", σxy " + fixed(l2_two[1], 2) + ", σyy " +
-               fixed(l2_two[2], 2) + "; fitted |E|, |B1| = " + sig(std::fabs(X[iE]) / unit, 2) +
-               ", " + sig(std::fabs(X[iB1]) / unit, 2) + " F_drag/(πd)";
-    const bool under = std::fabs(X[iE]) > unit && std::fabs(X[iB1]) > unit;
-    const bool over = std::fabs(X[iE]) < unit && std::fabs(X[iB1]) < unit;
-    two.verdict = under  ? "agrees (underestimates)"
-                  : over ? "differs: the two-term field overestimates"
-                         : "not resolved (E and B1 on opposite sides)";
+    // Force balances of the upper, lower and mean fits.
+    double surface_rel = 0.0, airy_rel = 0.0;
+    for (const char* g : {"upper/", "lower/", "mean/"}) {
+      const std::vector<double>& direct = a->f64(std::string(g) + "force/direct");
+      const std::vector<double>& surface = a->f64(std::string(g) + "force/surface");
+      const double airy_x = a->scalar(std::string(g) + "force/airy_x");
+      surface_rel =
+          std::max(surface_rel, std::hypot(surface[0] - direct[0], surface[1] - direct[1]) /
+                                    std::hypot(direct[0], direct[1]));
+      airy_rel = std::max(airy_rel, std::fabs(airy_x - direct[0]) / std::fabs(direct[0]));
+    }
+    bal.ours = "surface integral within " + sig(100.0 * surface_rel, 2) +
+               "% of the contact force, Airy net force 2π tanh(ρ0/2)(E + G) within " +
+               sig(100.0 * airy_rel, 2) + "% (upper, lower, mean)";
+    bal.ours_value = std::max(surface_rel, airy_rel);
+    bal.verdict = surface_rel <= 0.01 && airy_rel <= 0.02 ? "agrees (≤ 1% and ≤ 2%)"
+                                                          : "differs (beyond 1% or 2%)";
 
+    // The amplitudes lambda, [model][side][component].
+    const std::vector<double>& lam = a->f64("lambda/value");
+    const std::vector<double>& lam_err = a->f64("lambda/err");
+    auto at = [](int model, int side, int c) { return (model * 2 + side) * 3 + c; };
+    const std::string region = " (|x|, |y| ≤ " + sig(a->scalar("region_half_size")) +
+                               "d, without " + sig(a->scalar("surface_band")) +
+                               "d at the surfaces)";
+    auto listing = [&](int model) {
+      std::vector<std::string> sides;
+      for (int side = 0; side < 2; ++side) {
+        std::vector<std::string> parts;
+        for (int c = 0; c < 3; ++c)
+          parts.push_back(std::string(c == 0   ? "σxx "
+                                      : c == 1 ? "σxy "
+                                               : "σyy ") +
+                          plus_minus(lam[at(model, side, c)], lam_err[at(model, side, c)], 3));
+        sides.push_back((side == 0 ? "front λ " : "rear ") + join(parts, ", "));
+      }
+      return join(sides, "; ") + region;
+    };
+    full.ours = listing(0);
+    full.verdict = "— (no number in the paper)";
+    two.ours = listing(1);
+    const double lxy = lam[at(1, 0, 1)], lxy_err = lam_err[at(1, 0, 1)];
+    two.ours_value = lxy;
+    two.ours_lo = lxy - 2.0 * lxy_err;
+    two.ours_hi = lxy + 2.0 * lxy_err;
+    const std::string lxy_text = plus_minus(lxy, lxy_err, 3);
+    two.verdict = two.ours_lo > 1.0 ? "agrees (underestimates: λ = " + lxy_text + ")"
+                  : two.ours_hi < 1.0
+                      ? "differs: the two-term field overestimates (front σxy λ = " + lxy_text + ")"
+                      : "not resolved (λ within 2σ of 1)";
+
+    // The lift below yield.
     const std::vector<double>& direct = a->f64("lift/direct");
     const std::vector<double>& seeds = a->f64("lift/direct_seed");
+    const std::vector<double>& surface = a->f64("lift/surface");
     const std::size_t n_seeds = seeds.size() / 2;
     std::vector<std::string> sides;
     int attractive = 0, repulsive = 0;
     for (std::size_t j = 0; j < 2 && j < direct.size(); ++j) {
       double var = 0.0;
-      for (std::size_t s = 0; s < n_seeds; ++s)
-        var += (seeds[s * 2 + j] - direct[j]) * (seeds[s * 2 + j] - direct[j]);
+      for (std::size_t k = 0; k < n_seeds; ++k)
+        var += (seeds[k * 2 + j] - direct[j]) * (seeds[k * 2 + j] - direct[j]);
       const double se = n_seeds > 1 ? std::sqrt(var / double(n_seeds - 1) / double(n_seeds)) : 0.0;
       sides.push_back(std::string(j == 0 ? "lower " : "upper ") + signed_sig(direct[j], 2) +
                       (se > 0 ? " ± " + sig(se, 1) : ""));
@@ -964,6 +1108,9 @@ class ReportBuilder {
       if (se > 0 && direct[j] < -2.0 * se) ++repulsive;
     }
     lift.ours = join(sides, ", ") + " k_n d (" + std::to_string(n_seeds) + " seeds)";
+    if (surface.size() >= 2)
+      lift.ours += "; surface integral: lower " + signed_sig(surface[0], 2) + ", upper " +
+                   signed_sig(surface[1], 2);
     lift.verdict = repulsive > 0     ? "differs: repulsive beyond 2σ"
                    : attractive == 2 ? "agrees"
                                      : "not resolved (|lift| < 2σ)";

@@ -17,18 +17,18 @@
 // 3. Force balances, asserted on every artifact (the stage fails otherwise):
 //    the integral of the fed series, oint (sigma_rr e_rho + sigma_rt
 //    e_vartheta) ds, equals the summed contact force on that intruder within
-//    1% of its magnitude; the Airy field's own net force,
-//    2 pi tanh(rho0/2) (E + G) = 2 pi sqrt((Delta - D)/(Delta + D)) (E + G),
-//    equals the intruder's x contact force within 2%.
+//    1% of its magnitude; the Airy field's own net force (analysis::
+//    airy_net_force), F_x = 2 pi tanh(rho0/2) (E + G) = 2 pi sqrt((Delta -
+//    D)/(Delta + D)) (E + G) and F_y = -2 pi F, equals it within 2%.
 // 4. Normalisations: E and B1 over F_drag/(pi d) (the paper's unit) and over
 //    the intruder's own x load L/(pi d), L = -F_x (the force it exerts on
 //    the bed), beside the force-consistent E = F_x/(2 pi tanh(rho0/2)), i.e.
 //    -1/(2 tanh(rho0/2)) in units of L/(pi d) (-0.866 at Delta = 20 d).
 //    B1 rests on sigma_vartheta_vartheta's mean (the 35th equation); its
 //    spread is the B1 of the same fit with the ring at twice the offset.
-// 4. Surface round trip: the Airy stress of X on rho = rho0, projected on
+// 5. Surface round trip: the Airy stress of X on rho = rho0, projected on
 //    the same Fourier modes, against Sigma_surf (relative 2-norm).
-// 5. sigma_xx, sigma_xy, sigma_yy of X and of the two-term function
+// 6. sigma_xx, sigma_xy, sigma_yy of X and of the two-term function
 //    (E = -F/(pi d), B1 = F/(pi d)) on the stress grid, and the amplitude
 //    lambda of each (model x lambda ~ simulation, least squares, per seed)
 //    in front of (x > 0) and behind (x < 0) the pair, over the square
@@ -74,26 +74,6 @@ MeanErr mean_err(const std::vector<double>& v) {
     r.err = std::sqrt(s / (n - 1.0) / n);
   }
   return r;
-}
-
-// One intruder's surface fit: the series fed to it, Sigma_surf and X.
-struct SurfaceFit {
-  std::array<FourierSeries, 3> series;  // rr, rt, tt
-  AirySurfaceVector Sigma;
-  AiryFitResult fit;
-};
-
-SurfaceFit fit_surface(const AiryFitMatrix& C, const AiryFitOptions& opt, const SurfaceNodes& nodes,
-                       const double* rr, const double* rt, const double* tt, int order) {
-  const std::size_t K = nodes.size();
-  SurfaceFit f;
-  const double t0 = nodes.theta0();
-  f.series = {fourier_dft_uniform(std::vector<double>(rr, rr + K), order, t0),
-              fourier_dft_uniform(std::vector<double>(rt, rt + K), order, t0),
-              fourier_dft_uniform(std::vector<double>(tt, tt + K), order, t0)};
-  f.Sigma = airy_surface_vector(f.series[0], f.series[1], f.series[2]);
-  f.fit = airy_fit_solve(C, f.Sigma, opt);
-  return f;
 }
 
 class FitStage final : public Stage {
@@ -153,29 +133,57 @@ class FitStage final : public Stage {
 
     // 1-3 per intruder and for their mean.
     struct Fitted {
-      SurfaceFit mean, far;
-      std::vector<SurfaceFit> seeds;
+      SurfaceAiryFit mean, far;
+      std::vector<SurfaceAiryFit> seeds;
       PlaneForce direct, surface;     // physical frame for an intruder; upper frame for the mean
       std::vector<double> load_seed;  // -F_x per seed
     };
     std::array<Fitted, 3> fits;  // 0 lower, 1 upper, 2 mean
-    std::vector<std::vector<double>> mean_rr(3), mean_rt(3), mean_tt(3), mean_tt_far(3);
+    // The series fed to the fit: sigma_rr and sigma_rt as stored (exact DFT
+    // of the tractions on the stress stage's fine nodes), sigma_tt the DFT
+    // of its K node values; k = 2 averages the two intruders; seed < 0: the
+    // seed mean.
+    const auto n9 = static_cast<std::size_t>(kAiryOrder + 1);
+    auto stored_series = [&](int k, const std::string& c, long seed) {
+      FourierSeries f;
+      f.c = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n9));
+      f.s = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n9));
+      for (int i : {0, 1}) {
+        if (k < 2 && i != k) continue;
+        const double wgt = k < 2 ? 1.0 : 0.5;
+        const std::string base = "fourier/" + c;
+        const auto& cc = comp(i, base + "_c" + (seed < 0 ? "" : "_seed"));
+        const auto& ss = comp(i, base + "_s" + (seed < 0 ? "" : "_seed"));
+        const std::size_t off = seed < 0 ? 0 : static_cast<std::size_t>(seed) * n9;
+        for (std::size_t q = 0; q < n9; ++q) {
+          f.c[static_cast<Eigen::Index>(q)] += wgt * cc[off + q];
+          f.s[static_cast<Eigen::Index>(q)] += wgt * ss[off + q];
+        }
+      }
+      return f;
+    };
+    auto node_series = [&](int k, const std::string& c, long seed) {
+      std::vector<double> v(K, 0.0);
+      for (int i : {0, 1}) {
+        if (k < 2 && i != k) continue;
+        const double wgt = k < 2 ? 1.0 : 0.5;
+        const auto& a = comp(i, c + (seed < 0 ? "" : "_seed"));
+        const std::size_t off = seed < 0 ? 0 : static_cast<std::size_t>(seed) * K;
+        for (std::size_t q = 0; q < K; ++q) v[q] += wgt * a[off + q];
+      }
+      return fourier_dft_uniform(v, kAiryOrder, nodes.theta0());
+    };
+    std::vector<std::vector<double>> mean_rr(3), mean_rt(3), mean_tt(3);
     for (int k = 0; k < 2; ++k) {
       mean_rr[k] = comp(k, "rr");
       mean_rt[k] = comp(k, "rt");
       mean_tt[k] = comp(k, "tt");
-      mean_tt_far[k] = comp(k, "tt_far");
-    }
-    for (auto* v : {&mean_rr, &mean_rt, &mean_tt, &mean_tt_far}) {
-      (*v)[2].resize(K);
-      for (std::size_t q = 0; q < K; ++q) (*v)[2][q] = 0.5 * ((*v)[0][q] + (*v)[1][q]);
     }
     for (int k = 0; k < 3; ++k) {
       Fitted& F = fits[k];
-      F.mean = fit_surface(C, opt, nodes, mean_rr[k].data(), mean_rt[k].data(), mean_tt[k].data(),
-                           order);
-      F.far = fit_surface(C, opt, nodes, mean_rr[k].data(), mean_rt[k].data(),
-                          mean_tt_far[k].data(), order);
+      F.mean = airy_fit_series(C, stored_series(k, "rr", -1), stored_series(k, "rt", -1),
+                               node_series(k, "tt", -1), opt);
+      F.far = airy_fit_series(C, F.mean.rr, F.mean.rt, node_series(k, "tt_far", -1), opt);
       if (F.mean.fit.rank < kAiryUnknowns || !(F.mean.fit.cond_scaled <= max_cond)) {
         std::ostringstream m;
         m << "fit: C X = Sigma_surf is numerically singular for Delta = " << Delta
@@ -188,27 +196,14 @@ class FitStage final : public Stage {
       }
       // Seed by seed.
       for (std::size_t s = 0; s < n_seeds; ++s) {
-        std::vector<double> rr(K), rt(K), tt(K);
-        for (std::size_t q = 0; q < K; ++q) {
-          auto at = [&](int i, const char* c) {
-            return comp(i, std::string(c) + "_seed")[s * K + q];
-          };
-          if (k < 2) {
-            rr[q] = at(k, "rr");
-            rt[q] = at(k, "rt");
-            tt[q] = at(k, "tt");
-          } else {
-            rr[q] = 0.5 * (at(0, "rr") + at(1, "rr"));
-            rt[q] = 0.5 * (at(0, "rt") + at(1, "rt"));
-            tt[q] = 0.5 * (at(0, "tt") + at(1, "tt"));
-          }
-        }
-        F.seeds.push_back(fit_surface(C, opt, nodes, rr.data(), rt.data(), tt.data(), order));
+        const long sl = static_cast<long>(s);
+        F.seeds.push_back(airy_fit_series(C, stored_series(k, "rr", sl), stored_series(k, "rt", sl),
+                                          node_series(k, "tt", sl), opt));
         const double lo = -fx_dir_seed[s * 2], up = -fx_dir_seed[s * 2 + 1];
         F.load_seed.push_back(k == 0 ? lo : k == 1 ? up : 0.5 * (lo + up));
       }
       // Forces: the direct sum, and the integral of the fed series.
-      PlaneForce S = fourier_surface_force(nodes, F.mean.series[0], F.mean.series[1]);
+      PlaneForce S = fourier_surface_force(nodes, F.mean.rr, F.mean.rt);
       if (k == 0) {
         F.direct = {fx_dir[0], fy_dir[0]};
         S.y = -S.y;  // back from the mirror
@@ -231,17 +226,14 @@ class FitStage final : public Stage {
           << "contact force (" << F.direct.x << ", " << F.direct.y << ")";
         throw std::runtime_error(m.str());
       }
-      const AiryCoefficients& X = F.mean.fit.X;
-      const double airy_fx = airy_net_force_x(geo, X[airy_index::E], X[airy_index::G]);
-      if (!(std::fabs(airy_fx - F.direct.x) <= 0.02 * std::fabs(F.direct.x))) {
+      const PlaneForce airy = airy_net_force(geo, F.mean.fit.X);
+      const PlaneForce airy_phys = {airy.x, k == 0 ? -airy.y : airy.y};
+      if (!(std::hypot(airy_phys.x - F.direct.x, airy_phys.y - F.direct.y) <= 0.02 * mag)) {
         std::ostringstream m;
-        m << "fit: the Airy field of the "
-          << (k == 0   ? "lower"
-              : k == 1 ? "upper"
-                       : "mean")
-          << " fit carries 2 pi tanh(rho0/2) (E + G) = " << airy_fx
-          << " k_n d, more than 2% from the "
-          << "intruder's x contact force " << F.direct.x;
+        m << "fit: the Airy field of fit " << k << " (0 lower, 1 upper, 2 mean) carries "
+          << "(2 pi tanh(rho0/2) (E + G), -2 pi F) = (" << airy_phys.x << ", " << airy_phys.y
+          << ") k_n d, more than 2% from the intruder's contact force (" << F.direct.x << ", "
+          << F.direct.y << ")";
         throw std::runtime_error(m.str());
       }
     }
@@ -275,9 +267,10 @@ class FitStage final : public Stage {
             "X with sigma_vartheta_vartheta from the ring at twice the offset" + who);
       for (int c = 0; c < 3; ++c) {
         const char* n = c == 0 ? "rr" : c == 1 ? "rt" : "tt";
-        d.put(g + "fourier/" + n + "_c", to_vec(F.mean.series[c].c), "k_n",
+        const FourierSeries& fs = c == 0 ? F.mean.rr : c == 1 ? F.mean.rt : F.mean.tt;
+        d.put(g + "fourier/" + n + "_c", to_vec(fs.c), "k_n",
               std::string("cosine coefficients of sigma_") + n + who);
-        d.put(g + "fourier/" + n + "_s", to_vec(F.mean.series[c].s), "k_n",
+        d.put(g + "fourier/" + n + "_s", to_vec(fs.s), "k_n",
               std::string("sine coefficients of sigma_") + n + who);
       }
       const std::string frame = k == 2 ? " (upper frame: the lower's y force mirrored)" : "";
@@ -286,10 +279,11 @@ class FitStage final : public Stage {
       d.put(g + "force/surface", {F.surface.x, F.surface.y}, "k_n d",
             "oint (sigma_rr e_rho + sigma_rt e_vartheta) ds of the series fed to the fit (x, y)" +
                 frame);
-      const double airy_fx = airy_net_force_x(geo, X[airy_index::E], X[airy_index::G]);
-      d.put_scalar(
-          g + "force/airy_x", airy_fx, "k_n d",
-          "net x force of the fitted Airy field on the surface, 2 pi tanh(rho0/2) (E + G)");
+      const PlaneForce airy = airy_net_force(geo, X);
+      d.put(g + "force/airy", {airy.x, k == 0 ? -airy.y : airy.y}, "k_n d",
+            "net force of the fitted Airy field on the surface, (2 pi tanh(rho0/2) (E + G), "
+            "-2 pi F) (x, y)" +
+                frame);
       const MeanErr load = mean_err(F.load_seed);
       d.put_scalar(g + "load", -F.direct.x, "k_n d",
                    "x load L = -F_x the intruder exerts on the bed");
@@ -338,9 +332,10 @@ class FitStage final : public Stage {
       }
       return den > 0 ? std::sqrt(num / den) : 0.0;
     };
-    const auto& U = fits[1].mean.series;
-    const double rms[3] = {series_rms(U[0], mean_rr[1]), series_rms(U[1], mean_rt[1]),
-                           series_rms(U[2], mean_tt[1])};
+    const std::array<const FourierSeries*, 3> U = {&fits[1].mean.rr, &fits[1].mean.rt,
+                                                   &fits[1].mean.tt};
+    const double rms[3] = {series_rms(*U[0], mean_rr[1]), series_rms(*U[1], mean_rt[1]),
+                           series_rms(*U[2], mean_tt[1])};
 
     // Surface round trip.
     const double a = geo.a(), rho0 = geo.rho0();
@@ -455,11 +450,11 @@ class FitStage final : public Stage {
     d.put_scalar("roundtrip_rel_error", roundtrip, "1", "|Sigma_back - Sigma_surf| / |Sigma_surf|");
     for (int c = 0; c < 3; ++c) {
       const char* n = c == 0 ? "rr" : c == 1 ? "rt" : "tt";
-      d.put(std::string("fourier/") + n + "_c", to_vec(U[c].c), "k_n",
+      d.put(std::string("fourier/") + n + "_c", to_vec(U[c]->c), "k_n",
             std::string("upper/fourier: cosine coefficients of sigma_") + n +
                 " of the upper intruder");
       d.put(
-          std::string("fourier/") + n + "_s", to_vec(U[c].s), "k_n",
+          std::string("fourier/") + n + "_s", to_vec(U[c]->s), "k_n",
           std::string("upper/fourier: sine coefficients of sigma_") + n + " of the upper intruder");
     }
     d.put("fourier/series_rel_rms", {rms[0], rms[1], rms[2]}, "1",

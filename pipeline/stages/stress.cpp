@@ -193,9 +193,12 @@ class StressStage final : public Stage {
     const auto K = static_cast<int>(ctx.integer("stress.surface_angles"));
     const analysis::SurfaceNodes nodes = analysis::surface_nodes(geo, K);
     const std::vector<double>& theta = nodes.theta;
+    const double arc_w = ctx.real("stress.surface_width");
+    const int refine = analysis::traction_refinement(geo, K, arc_w);
+    const analysis::SurfaceNodes fine = analysis::surface_nodes(geo, K * refine);
+    const std::size_t nf = fine.size();
     const auto nk = static_cast<std::size_t>(K);
     const double offset = ctx.real("stress.surface_offset");
-    const double arc_w = ctx.real("stress.surface_width");
     const std::vector<double> offsets = ring_offsets(offset);
     const std::size_t n_rings = offsets.size();
     std::vector<CartesianPoint> ring_pts;  // [intruder][ring][angle]
@@ -252,8 +255,8 @@ class StressStage final : public Stage {
         CoarseGrainer rings(ring_pts, cp);
         std::array<SurfaceTraction, 2> tr;
         for (auto& t : tr) {
-          t.tx.assign(nk, 0.0);
-          t.ty.assign(nk, 0.0);
+          t.tx.assign(nf, 0.0);
+          t.ty.assign(nf, 0.0);
         }
         o.eq6.assign(4, 0.0);
         o.eq6_contact.assign(4, 0.0);
@@ -312,8 +315,8 @@ class StressStage final : public Stage {
             o.direct[k].x += f.x;
             o.direct[k].y += f.y;
             const SurfaceTraction t = analysis::surface_traction(
-                nodes, k == 1 ? on[k] : analysis::mirror_to_upper(on[k]), arc_w);
-            for (std::size_t q = 0; q < nk; ++q) {
+                fine, k == 1 ? on[k] : analysis::mirror_to_upper(on[k]), arc_w);
+            for (std::size_t q = 0; q < nf; ++q) {
               tr[k].tx[q] += t.tx[q];
               tr[k].ty[q] += t.ty[q];
             }
@@ -327,11 +330,11 @@ class StressStage final : public Stage {
         for (int k = 0; k < 2; ++k) {
           o.direct[k].x *= inv;
           o.direct[k].y *= inv;
-          for (std::size_t q = 0; q < nk; ++q) {
+          for (std::size_t q = 0; q < nf; ++q) {
             tr[k].tx[q] *= inv;
             tr[k].ty[q] *= inv;
           }
-          PlaneForce f = analysis::traction_force(nodes, tr[k]);
+          PlaneForce f = analysis::traction_force(fine, tr[k]);
           if (k == 0) f.y = -f.y;  // back from the mirror
           o.traction_force[k] = f;
         }
@@ -530,6 +533,9 @@ class StressStage final : public Stage {
     const double frac_far = analysis::material_fraction(R + offsets[1], R, cp.w);
     d.put("surface/theta", theta, "1", "bipolar angle vartheta of each surface node");
     d.put("surface/ds", nodes.ds, "d", "arc element J(rho0, vartheta) 2 pi/K at each node");
+    d.put_scalar_int("surface/refinement", refine, "1",
+                     "the tractions are computed on K x this many nodes (arc elements <= w/3); the "
+                     "K nodes are every refinement-th of them");
     d.put_scalar("surface/width", arc_w, "d",
                  "width w of the arc kernel exp(-s^2/w^2)/(sqrt(pi) w)");
     d.put_scalar("surface/offset", offsets[0], "d",
@@ -551,10 +557,18 @@ class StressStage final : public Stage {
       d.put(p + "x", sx, "d", "surface node x");
       d.put(p + "y", sy, "d", "surface node y (physical position of this intruder's node)");
       // Per seed, in the upper frame (the lower intruder mirrored).
-      std::vector<analysis::SurfaceStress> trs;
-      std::vector<std::vector<double>> tt_near, tt_far, tt_raw;
+      std::vector<analysis::SurfaceStress> trs;                    // at the K nodes
+      std::vector<std::array<analysis::FourierSeries, 2>> series;  // of rr, rt from the fine nodes
+      std::vector<std::vector<double>> tt_near, tt_far, tt_raw, tx, ty;
       for (const auto& s : seeds) {
-        trs.push_back(analysis::surface_stress(nodes, s.traction[up]));
+        const analysis::SurfaceStress on_fine = analysis::surface_stress(fine, s.traction[up]);
+        series.push_back(
+            {analysis::fourier_dft_uniform(on_fine.rr, analysis::kAiryOrder, fine.theta0()),
+             analysis::fourier_dft_uniform(on_fine.rt, analysis::kAiryOrder, fine.theta0())});
+        trs.push_back({analysis::coarse_samples(on_fine.rr, refine),
+                       analysis::coarse_samples(on_fine.rt, refine)});
+        tx.push_back(analysis::coarse_samples(s.traction[up].tx, refine));
+        ty.push_back(analysis::coarse_samples(s.traction[up].ty, refine));
         std::vector<double> a(nk), b(nk), c(nk);
         for (std::size_t k = 0; k < nk; ++k) {
           const double rho = up ? geo.rho0() : -geo.rho0();
@@ -582,6 +596,23 @@ class StressStage final : public Stage {
       put_stats(
           p + "rt", [&](const SeedOutput& s, std::size_t k) { return trs[idx(s)].rt[k]; }, nk,
           {nk64}, "k_n", "sigma_rho_vartheta = t . e_vartheta from the contact tractions" + frame);
+      const auto n9 = static_cast<std::size_t>(analysis::kAiryOrder + 1);
+      for (int c = 0; c < 2; ++c)
+        for (int sc = 0; sc < 2; ++sc) {
+          const std::string n = std::string(c == 0 ? "rr" : "rt") + (sc == 0 ? "_c" : "_s");
+          put_stats(
+              p + "fourier/" + n,
+              [&](const SeedOutput& s, std::size_t k) {
+                const analysis::FourierSeries& f = series[idx(s)][static_cast<std::size_t>(c)];
+                return sc == 0 ? f.c[static_cast<Eigen::Index>(k)]
+                               : f.s[static_cast<Eigen::Index>(k)];
+              },
+              n9, {n9}, "k_n",
+              std::string(sc == 0 ? "cosine" : "sine") + " coefficients n = 0..8 of sigma_" +
+                  (c == 0 ? "rho_rho" : "rho_vartheta") +
+                  " (convention c0/2 + sum), exact DFT of the " + "traction on the fine nodes" +
+                  frame);
+        }
       put_stats(
           p + "tt", [&](const SeedOutput& s, std::size_t k) { return tt_near[idx(s)][k]; }, nk,
           {nk64}, "k_n",
@@ -595,11 +626,11 @@ class StressStage final : public Stage {
           {nk64}, "k_n",
           "sigma_vartheta_vartheta of the bulk field on the ring, uncorrected" + frame);
       put_stats(
-          p + "tx", [&](const SeedOutput& s, std::size_t k) { return s.traction[up].tx[k]; }, nk,
-          {nk64}, "k_n", "traction on the intruder along x, force per length" + frame);
+          p + "tx", [&](const SeedOutput& s, std::size_t k) { return tx[idx(s)][k]; }, nk, {nk64},
+          "k_n", "traction on the intruder along x, force per length" + frame);
       put_stats(
-          p + "ty", [&](const SeedOutput& s, std::size_t k) { return s.traction[up].ty[k]; }, nk,
-          {nk64}, "k_n", "traction on the intruder along y, force per length" + frame);
+          p + "ty", [&](const SeedOutput& s, std::size_t k) { return ty[idx(s)][k]; }, nk, {nk64},
+          "k_n", "traction on the intruder along y, force per length" + frame);
       // Cartesian components of the surface stress (upper frame).
       for (int c = 0; c < 3; ++c) {
         const char* n = c == 0 ? "xx" : c == 1 ? "xy" : "yy";

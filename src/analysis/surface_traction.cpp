@@ -106,6 +106,25 @@ SurfaceNodes surface_nodes(const Bipolar& geo, int K) {
   return n;
 }
 
+int traction_refinement(const Bipolar& geo, int K, double width) {
+  if (!(width > 0.0) || K < 1)
+    throw std::invalid_argument("traction_refinement: needs K >= 1 and width > 0");
+  const double ds_max = geo.J(geo.rho0(), 0.0) * 2.0 * kPi / K;  // at the top, vartheta = 0
+  int M = 1;
+  while (ds_max / M > width / 3.0) M += 2;
+  return M;
+}
+
+std::vector<double> coarse_samples(const std::vector<double>& fine, int M) {
+  if (M < 1 || M % 2 == 0 || fine.size() % static_cast<std::size_t>(M) != 0)
+    throw std::invalid_argument("coarse_samples: M must be odd and divide the node count");
+  std::vector<double> out;
+  for (std::size_t j = static_cast<std::size_t>(M - 1) / 2; j < fine.size();
+       j += static_cast<std::size_t>(M))
+    out.push_back(fine[j]);
+  return out;
+}
+
 SurfaceTraction surface_traction(const SurfaceNodes& nodes,
                                  const std::vector<SurfaceContact>& contacts, double width) {
   return traction(nodes, contacts, width, true);
@@ -146,6 +165,29 @@ PlaneForce fourier_surface_force(const SurfaceNodes& nodes, const FourierSeries&
   return f;
 }
 
+SurfaceAiryFit airy_fit_surface(const AiryFitMatrix& C, const SurfaceNodes& nodes,
+                                const SurfaceFitInput& in, const AiryFitOptions& opt) {
+  if (in.rr.size() != nodes.size() || in.rt.size() != nodes.size() || in.tt.size() != nodes.size())
+    throw std::invalid_argument(
+        "airy_fit_surface: the surface stresses are not given at every node");
+  const double t0 = nodes.theta0();
+  return airy_fit_series(C, fourier_dft_uniform(in.rr, kAiryOrder, t0),
+                         fourier_dft_uniform(in.rt, kAiryOrder, t0),
+                         fourier_dft_uniform(in.tt, kAiryOrder, t0), opt);
+}
+
+SurfaceAiryFit airy_fit_series(const AiryFitMatrix& C, const FourierSeries& rr,
+                               const FourierSeries& rt, const FourierSeries& tt,
+                               const AiryFitOptions& opt) {
+  SurfaceAiryFit f;
+  f.rr = rr;
+  f.rt = rt;
+  f.tt = tt;
+  f.Sigma = airy_surface_vector(rr, rt, tt);
+  f.fit = airy_fit_solve(C, f.Sigma, opt);
+  return f;
+}
+
 double airy_net_force_x(const Bipolar& geo, double E, double G) {
   return 2.0 * kPi * std::tanh(0.5 * geo.rho0()) * (E + G);
 }
@@ -172,6 +214,10 @@ PlaneForce ring_traction_force(const Bipolar& geo, const std::vector<double>& th
     F.y -= (stress[k].xy * nx + stress[k].yy * ny) * ds;
   }
   return F;
+}
+
+PlaneForce airy_net_force(const Bipolar& geo, const AiryCoefficients& X) {
+  return {airy_net_force_x(geo, X[airy_index::E], X[airy_index::G]), -2.0 * kPi * X[airy_index::F]};
 }
 
 double kernel_mass_inside_circle(double s, double R, double w) {

@@ -25,7 +25,7 @@
 // carries; there it is divided by the material fraction of the kernel at
 // the sampling point (`material_fraction`).
 //
-// Discretisation. The traction is evaluated at K nodes uniform in the
+// Discretisation. The traction is evaluated at nodes uniform in the
 // bipolar angle, vartheta_k = -pi + (k + 1/2) 2 pi / K, on the circle of
 // radius R = D/2; the arc element there is ds_k = J(rho0, vartheta_k) 2 pi/K
 // (R dphi = J dvartheta on the circle, J of paper Eq. (J)). The kernel is
@@ -35,8 +35,19 @@
 // contact's kernel is normalised on the nodes themselves, sum_k psi ds_k = 1,
 // so the node sum of t ds equals the contact sum to rounding for any K;
 // without that normalisation it would be 1 only to the quadrature error
-// (exponentially small once ds_k << w). Fourier coefficients in vartheta are
-// the exact DFT of the node values (fourier_dft_uniform).
+// (exponentially small once ds_k << w). The map stretches the surface at the
+// top (ds there is 3 times ds at the gap for Delta = 2D), so the nodes are
+// refined until ds <= w/3 everywhere (traction_refinement); Fourier
+// coefficients in vartheta are the exact DFT of the fine node values.
+//
+// What the kernel does to the profile. Spreading the Cartesian components
+// keeps the net force exactly, but a traction that turns with the normal is
+// shortened: the angular mode m (in phi) of the components is multiplied by
+// the kernel's transform exp(-m^2 w^2 / (4 R^2)). A uniform pressure comes
+// out as p exp(-w^2/(4 R^2)): 0.990 p for w = 1 d, 0.961 p for w = 2 d at
+// R = 5 d. No positive kernel keeps both the force (mode 0) and the
+// pressure (mode 1); the default w = 1 d (about the spacing of the contacts)
+// keeps the modes the order-8 fit uses to within 4% up to m = 2.
 //
 // Mirror. The lower intruder is mapped onto the upper one by y -> -y about
 // the x axis: a contact at (x, y) relative to the lower centre with force
@@ -49,6 +60,7 @@
 
 #include <vector>
 
+#include "analysis/airy_fit.h"
 #include "analysis/airy_fourier.h"
 #include "analysis/bipolar.h"
 
@@ -86,6 +98,16 @@ struct SurfaceNodes {
 /// The nodes of the upper surface of geo (K >= 17).
 SurfaceNodes surface_nodes(const Bipolar& geo, int K);
 
+/// Refinement M (odd) of K nodes for a traction of arc width w: the
+/// smallest odd M with every arc element of the K M nodes at most w/3, so
+/// that the kernel is resolved where the map stretches the surface most
+/// (the top, J = a/(cosh rho0 - 1)). The K nodes are the fine nodes
+/// (M - 1)/2 + M k, k = 0..K-1 (odd M keeps them a subset).
+int traction_refinement(const Bipolar& geo, int K, double width);
+
+/// Every M-th value, starting at (M - 1)/2: fine-node values at the K nodes.
+std::vector<double> coarse_samples(const std::vector<double>& fine, int M);
+
 /// Traction at the nodes, k_n (force per unit length on the body).
 struct SurfaceTraction {
   std::vector<double> tx, ty;
@@ -120,11 +142,36 @@ SurfaceStress surface_stress(const SurfaceNodes& nodes, const SurfaceTraction& t
 PlaneForce fourier_surface_force(const SurfaceNodes& nodes, const FourierSeries& rr,
                                  const FourierSeries& rt);
 
-/// Net force on the upper intruder of the Airy field of paper Eq. (chi) from
-/// its multivalued terms: the jump of grad chi around the surface,
-/// F_x = 2 pi tanh(rho0/2) (E + G) = 2 pi sqrt((Delta - D)/(Delta + D)) (E + G),
-/// F_y = 0 (every other term is single valued). Per unit force on the body:
-/// the force-consistent E (G = 0) is E = F_x / (2 pi tanh(rho0/2)).
+/// Surface stresses at the nodes, as fed to the Airy fit: sigma_rho_rho and
+/// sigma_rho_vartheta (from tractions), sigma_vartheta_vartheta (from the
+/// material side).
+struct SurfaceFitInput {
+  std::vector<double> rr, rt, tt;
+};
+
+/// Their order-8 series (exact DFT of the uniform nodes), Sigma_surf and X.
+struct SurfaceAiryFit {
+  FourierSeries rr, rt, tt;
+  AirySurfaceVector Sigma;
+  AiryFitResult fit;
+};
+
+/// The fit C X = Sigma_surf of paper Sec. 3.2 from node values.
+SurfaceAiryFit airy_fit_surface(const AiryFitMatrix& C, const SurfaceNodes& nodes,
+                                const SurfaceFitInput& in, const AiryFitOptions& opt = {});
+
+/// The same fit from the three series themselves.
+SurfaceAiryFit airy_fit_series(const AiryFitMatrix& C, const FourierSeries& rr,
+                               const FourierSeries& rt, const FourierSeries& tt,
+                               const AiryFitOptions& opt = {});
+
+/// Net force on the upper intruder of the Airy field of paper Eq. (chi), from
+/// its multivalued terms (every other term is single valued and carries
+/// none): the jump of grad chi around the surface. The E and G terms give
+///   F_x = 2 pi tanh(rho0/2) (E + G) = 2 pi sqrt((Delta - D)/(Delta + D)) (E + G),
+/// the F term (x2, F vartheta sin vartheta) gives F_y = -2 pi F. So the
+/// force-consistent E (G = 0) is E = F_x / (2 pi tanh(rho0/2)).
+PlaneForce airy_net_force(const Bipolar& geo, const AiryCoefficients& X);
 double airy_net_force_x(const Bipolar& geo, double E, double G);
 
 /// -oint sigma . n ds of stresses sampled on a ring around the upper (or

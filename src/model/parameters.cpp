@@ -145,7 +145,7 @@ io::Schema build() {
   s.add(real("stress.surface_offset", 0.5, "d", closed(0.0, 10.0),
              "distance from the intruder surface of the ring where sigma_vartheta_vartheta is "
              "read from the coarse-grained field (a second ring at twice it gives its spread)"));
-  s.add(real("stress.surface_width", 2.0, "d", closed(0.5, 10.0),
+  s.add(real("stress.surface_width", 1.0, "d", closed(0.25, 10.0),
              "width w of the arc kernel exp(-s^2/w^2)/(sqrt(pi) w) that spreads each intruder "
              "contact force along the surface into a traction"));
   s.add(real("stress.drift_tolerance", 0.05, "d", closed(1e-6, 10.0),

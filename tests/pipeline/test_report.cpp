@@ -249,8 +249,9 @@ TEST_F(ReportOnHandMadeCache, YieldForceWithItsBracketAndItsProbesCost) {
 
 TEST_F(ReportOnHandMadeCache, MissingArtifactsAreNotComputed) {
   const Report r = make_report(config, "configs/ci.yaml", store);
-  for (const char* id : {"yield.F_Y", "fit.E", "fit.B1", "fit.dominant", "lift.stuck",
-                         "fv.three_vs_two", "fv.order_phi"})
+  for (const char* id : {"yield.F_Y", "stress.static", "fit.E", "fit.E_load", "fit.B1",
+                         "fit.dominant", "fit.force_balance", "fit.lambda_fit",
+                         "fit.lambda_two_term", "lift.stuck", "fv.three_vs_two", "fv.order_phi"})
     EXPECT_EQ(row(r, id).verdict.rfind("not computed", 0), 0u) << id << ": " << row(r, id).verdict;
   EXPECT_EQ(row(r, "fit.E").verdict, "not computed (run make paper PROFILE=ci)");
   EXPECT_EQ(row(r, "fit.E").cost.tasks, 0);
@@ -261,6 +262,113 @@ TEST_F(ReportOnHandMadeCache, MissingArtifactsAreNotComputed) {
   // Another config names the command instead of a profile.
   const Report other = make_report(config, "/tmp/mine.yaml", store);
   EXPECT_EQ(row(other, "fit.E").verdict, "not computed (run granudrag run /tmp/mine.yaml)");
+}
+
+// The stress_fields rows: the static seeds from the stress artifact, E and B1
+// of the mean fit with both intruders beside it, the force balances, the
+// amplitudes lambda and the lift, each number with its error.
+TEST_F(ReportOnHandMadeCache, StressFieldRowsReadTheFitAndItsStressUpstream) {
+  const Task* fit = find_task(graph, "fit", [](const io::Config&) { return true; });
+  ASSERT_NE(fit, nullptr);
+  const Task* stress = fit->inputs.at("stress");
+  io::ArtifactData s;
+  s.put_scalar_int("seeds", 1, "1", "");
+  s.put_scalar_int("seeds_requested", 2, "1", "");
+  s.put_int("seed/static", {1, 0}, "1", "");
+  s.put("seed/intruder_drift", {0.01, 0.3}, "d", "");
+  s.put("seed/settle_time", {10.0, 40.0}, "sqrt(m/k_n)", "");
+  s.put_scalar("window", 20.0, "sqrt(m/k_n)", "");
+  s.put_scalar("drift_tolerance", 0.05, "d", "");
+  s.put("forces/load_share", {0.55, 0.45}, "1", "");
+  s.put("forces/load_share_err", {0.02, 0.02}, "1", "");
+  save(store, *stress, std::move(s), 4.0);
+
+  const double unit = fit->config.real("drag.force") / std::numbers::pi;
+  io::ArtifactData a;
+  const struct {
+    const char* g;
+    double E, B1, fx;
+  } groups[] = {
+      {"upper/", -0.8, 0.7, -0.009}, {"lower/", -1.0, 0.9, -0.011}, {"mean/", -0.9, 0.8, -0.010}};
+  for (const auto& q : groups) {
+    const std::string g = q.g;
+    a.put(g + "E_over_F_pi", {q.E, g == "mean/" ? 0.02 : 0.05}, "1", "");
+    a.put(g + "B1_over_F_pi", {q.B1, 0.05}, "1", "");
+    a.put(g + "E_over_load_pi", {g == "mean/" ? -0.87 : q.E, 0.005}, "1", "");
+    a.put_scalar(g + "B1_over_F_pi_far", q.B1 + 0.01, "1", "");
+    a.put(g + "force/direct", {q.fx, 0.001}, "k_n d", "");
+    // The lower fit's surface integral is 2% off in x.
+    a.put(g + "force/surface", {q.g == std::string("lower/") ? 1.02 * q.fx : q.fx, 0.001}, "k_n d",
+          "");
+    a.put_scalar(g + "force/airy_x", 1.001 * q.fx, "k_n d", "");
+  }
+  a.put_scalar("E_consistent_over_load_pi", -0.8660254037844388, "1", "");
+  std::vector<double> X(35, 1e-4 * unit), X_err(35, 1e-5 * unit);
+  X[0] = -0.9 * unit;   // E
+  X[20] = 0.8 * unit;   // B1
+  X[34] = -0.1 * unit;  // B'8
+  a.put("X", X, "k_n d", "");
+  a.put("X_err", X_err, "k_n d", "");
+  std::vector<double> lam(12, 0.5), lam_err(12, 0.01);
+  lam[(1 * 2 + 0) * 3 + 1] = 1.3;  // two-term, front, xy
+  lam_err[(1 * 2 + 0) * 3 + 1] = 0.05;
+  a.put("lambda/value", lam, "1", "");
+  a.put("lambda/err", lam_err, "1", "");
+  a.put("lift/direct", {0.003, 0.0025}, "k_n d", "");
+  a.put("lift/direct_seed", {0.002, 0.0015, 0.004, 0.0035}, "k_n d", "");
+  a.put("lift/surface", {0.0031, 0.0021}, "k_n d", "");
+  a.put_scalar("region_half_size", 25.0, "d", "");
+  a.put_scalar("surface_band", 2.0, "d", "");
+  save(store, *fit, std::move(a), 1.0);
+  const Report r = make_report(config, "configs/ci.yaml", store);
+
+  const ReportRow& st = row(r, "stress.static");
+  EXPECT_EQ(st.ours,
+            "1 of 2 seeds at rest: drift ≤ 0.01 d over the 20 t0 window (tolerance 0.05 d), "
+            "after 10 t0 of settling; creeping (drift over the last window): 0.3 d");
+  EXPECT_EQ(st.verdict, "differs: 1 of 2 seeds creeping (left out)");
+  EXPECT_GE(st.cost.tasks, 1);
+
+  const ReportRow& e = row(r, "fit.E");
+  EXPECT_EQ(e.ours, "-0.9 ± 0.02 (upper -0.8 ± 0.05, lower -1 ± 0.05)");
+  EXPECT_NEAR(e.ours_lo, -0.94, 1e-12);
+  EXPECT_EQ(e.verdict, "differs by -10%");
+  const ReportRow& el = row(r, "fit.E_load");
+  EXPECT_TRUE(contains(el.paper, "= −0.866 (not in the paper)")) << el.paper;
+  EXPECT_TRUE(contains(el.ours,
+                       "-0.87 ± 0.005 (upper -0.8 ± 0.005, lower -1 ± 0.005; x load "
+                       "shares lower 0.55 ± 0.02, upper 0.45 ± 0.02)"))
+      << el.ours;
+  EXPECT_EQ(el.verdict, "agrees");
+  const ReportRow& b = row(r, "fit.B1");
+  EXPECT_TRUE(contains(b.ours,
+                       "0.8 ± 0.05 (upper 0.7 ± 0.05, lower 0.9 ± 0.05; σϑϑ at twice "
+                       "the ring offset: 0.81)"))
+      << b.ours;
+  EXPECT_EQ(b.verdict, "differs by -20%");
+  EXPECT_TRUE(contains(row(r, "fit.dominant").ours, "next: B'8 = -0.1"))
+      << row(r, "fit.dominant").ours;
+
+  const ReportRow& bal = row(r, "fit.force_balance");
+  EXPECT_TRUE(contains(bal.ours, "surface integral within 2% of the contact force")) << bal.ours;
+  EXPECT_TRUE(contains(bal.ours, "within 0.1% (upper, lower, mean)")) << bal.ours;
+  EXPECT_TRUE(contains(bal.verdict, "differs")) << bal.verdict;
+
+  const ReportRow& full = row(r, "fit.lambda_fit");
+  EXPECT_EQ(full.ours,
+            "front λ σxx 0.5 ± 0.01, σxy 0.5 ± 0.01, σyy 0.5 ± 0.01; rear σxx 0.5 ± 0.01, σxy "
+            "0.5 ± 0.01, σyy 0.5 ± 0.01 (|x|, |y| ≤ 25d, without 2d at the surfaces)");
+  EXPECT_EQ(full.verdict, "— (no number in the paper)");
+  const ReportRow& two = row(r, "fit.lambda_two_term");
+  EXPECT_TRUE(contains(two.ours, "front λ σxx 0.5 ± 0.01, σxy 1.3 ± 0.05,")) << two.ours;
+  EXPECT_EQ(two.verdict, "agrees (underestimates: λ = 1.3 ± 0.05)");
+  EXPECT_DOUBLE_EQ(two.ours_value, 1.3);
+
+  const ReportRow& lift = row(r, "lift.stuck");
+  EXPECT_TRUE(contains(lift.ours, "lower +0.003 ± 0.001, upper +0.0025 ± 0.001 k_n d (2 seeds)"))
+      << lift.ours;
+  EXPECT_TRUE(contains(lift.ours, "; surface integral: lower +0.0031, upper +0.0021")) << lift.ours;
+  EXPECT_EQ(lift.verdict, "agrees");
 }
 
 TEST_F(ReportOnHandMadeCache, SpeedOrderingsUseTheMeansAndTheirErrors) {
