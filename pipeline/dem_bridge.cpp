@@ -153,6 +153,33 @@ std::vector<std::vector<analysis::SurfaceContact>> intruder_surface_contacts(
   return out;
 }
 
+std::vector<analysis::Contact> coarse_grain_contacts(
+    const dem::State& st, const std::vector<dem::ContactRecord>& contacts, bool to_contact_point,
+    std::array<double, 4>* interior) {
+  std::vector<analysis::Contact> cg;
+  cg.reserve(contacts.size());
+  const auto intruder = static_cast<std::int32_t>(dem::Kind::Intruder);
+  for (const dem::ContactRecord& c : contacts) {
+    const auto i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
+    if (to_contact_point && st.kind[i] == intruder) {
+      const double L = std::hypot(c.branch_x, c.branch_y);
+      const double nx = c.branch_x / L, ny = c.branch_y / L;  // from disk j to intruder i
+      const double lj = st.radius[j] - 0.5 * c.overlap;       // disk centre to contact point
+      cg.push_back({j, i, -lj * nx, -lj * ny, -c.fx, -c.fy});
+      if (interior) {
+        const double arm = st.radius[i] - 0.5 * c.overlap;  // contact point to intruder centre
+        (*interior)[0] += arm * nx * c.fx;
+        (*interior)[1] += arm * nx * c.fy;
+        (*interior)[2] += arm * ny * c.fx;
+        (*interior)[3] += arm * ny * c.fy;
+      }
+    } else {
+      cg.push_back({i, j, c.branch_x, c.branch_y, c.fx, c.fy});
+    }
+  }
+  return cg;
+}
+
 dem::Progress progress_of(const StageContext& ctx, const std::string& unit) {
   TaskProgress* tp = &ctx.progress();
   return [tp, unit](std::int64_t done, std::int64_t total) {

@@ -4,9 +4,11 @@
 // conversion of engine progress into task progress.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
+#include "analysis/coarse_grain.h"
 #include "analysis/surface_traction.h"
 #include "dem/dem.h"
 #include "io/artifact_file.h"
@@ -36,6 +38,20 @@ dem::State get_state(const io::ArtifactData& in, const std::string& prefix);
 // the intruder's centre; the force is the one on the intruder.
 std::vector<std::vector<analysis::SurfaceContact>> intruder_surface_contacts(
     const dem::State& st, const std::vector<dem::ContactRecord>& contacts, int n_intruders);
+
+// The contacts of one frame as the coarse-grainer takes them. With
+// to_contact_point, a contact of disk j with an intruder is the segment from
+// r_j to the contact point, r_j + (r_j - overlap/2) n (n from j to the
+// intruder), listed from the disk with the force on the disk; every other
+// contact (and every contact without it) is the whole branch r_i - r_j with
+// the force on i. interior (xx, xy, yx, yy), when given, receives the sum
+// of (r_I - c) f_I over the cut contacts: the parts of the branches inside
+// the intruders, c taken from the intruder's side (intruder_surface_contacts),
+// so that the coarse-grained field plus it equals the Eq. (6) branch sum
+// only if both sides agree on where the contact is.
+std::vector<analysis::Contact> coarse_grain_contacts(
+    const dem::State& st, const std::vector<dem::ContactRecord>& contacts, bool to_contact_point,
+    std::array<double, 4>* interior = nullptr);
 
 // A dem::Progress that forwards to the task's progress line.
 dem::Progress progress_of(const StageContext& ctx, const std::string& unit = "steps");

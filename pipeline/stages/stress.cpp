@@ -263,7 +263,6 @@ class StressStage final : public Stage {
         o.interior.assign(4, 0.0);
         const auto x_start = positions();
         std::vector<double> px, py;
-        std::vector<analysis::Contact> cg;
         for (std::int64_t fr = 0; fr < frames; ++fr) {
           sim.run(steps_per_frame);
           const dem::State st = sim.state();
@@ -281,7 +280,6 @@ class StressStage final : public Stage {
             o.eq6[2] += m * st.vy[i] * st.vx[i];
             o.eq6[3] += m * st.vy[i] * st.vy[i];
           }
-          cg.clear();
           for (const dem::ContactRecord& c : contacts) {
             const double t4[4] = {c.branch_x * c.fx, c.branch_x * c.fy, c.branch_y * c.fx,
                                   c.branch_y * c.fy};
@@ -289,22 +287,11 @@ class StressStage final : public Stage {
               o.eq6[q] += t4[q];
               o.eq6_contact[q] += t4[q];
             }
-            const auto i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
-            if (st.kind[i] == static_cast<std::int32_t>(dem::Kind::Intruder) && to_contact_point) {
-              const double L = std::hypot(c.branch_x, c.branch_y);
-              const double nx = c.branch_x / L, ny = c.branch_y / L;  // from disk j to intruder i
-              const double lj = st.radius[j] - 0.5 * c.overlap;  // disk centre to contact point
-              // Segment from r_j to c = r_j + lj n, listed from the disk: r = r_j - c, force on j.
-              cg.push_back({j, i, -lj * nx, -lj * ny, -c.fx, -c.fy});
-              const double li = L - lj;  // contact point to intruder centre
-              o.interior[0] += li * nx * c.fx;
-              o.interior[1] += li * nx * c.fy;
-              o.interior[2] += li * ny * c.fx;
-              o.interior[3] += li * ny * c.fy;
-            } else {
-              cg.push_back({i, j, c.branch_x, c.branch_y, c.fx, c.fy});
-            }
           }
+          std::array<double, 4> inside = {0.0, 0.0, 0.0, 0.0};
+          const std::vector<analysis::Contact> cg =
+              coarse_grain_contacts(st, contacts, to_contact_point, &inside);
+          for (int q = 0; q < 4; ++q) o.interior[q] += inside[q];
           analysis::ParticleArrays P{px, py, st.vx, st.vy, st.mass};
           field.add_frame(P, cg);
           rings.add_frame(P, cg);
