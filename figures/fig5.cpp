@@ -2,11 +2,13 @@
 // the upper intruder's surface against the bipolar angle vartheta, sigma* =
 // sigma/(F_drag/(pi d)).
 //
-// Inputs: the `stress` artifact of the first stress_fields point (the ring
-// samples surface/upper/{rr,rt,tt} with their standard errors over seeds,
-// F_drag) and the `fit` artifact at that point (the order-8 Fourier
-// coefficients fourier/{rr,rt,tt}_{c,s} the Airy fit used). Marks: the ring
-// samples with +-1 standard error bars (none for one seed); lines: the series
+// Inputs: the `stress` artifact of the first stress_fields point (the surface
+// stresses surface/upper/{rr,rt,tt} at the K nodes with their standard errors
+// over seeds, F_drag: rr and rt from the contact tractions on the intruder,
+// tt from the bulk field 0.5 d outside over its material fraction) and the
+// `fit` artifact at that point (the order-8 Fourier coefficients
+// fourier/{rr,rt,tt}_{c,s} the Airy fit used). Marks: the node values with
+// +-1 standard error bars (none for one seed); lines: the series
 // c_0/2 + sum_n (c_n cos n vartheta + s_n sin n vartheta) on a fine grid.
 // vartheta = 0 is the outer pole of the upper intruder (the point farthest
 // from the other intruder), +-pi the inner one, vartheta > 0 the front (+x).
@@ -37,7 +39,7 @@ class Fig5Stage final : public StressFigureStage {
  public:
   Fig5Stage() : StressFigureStage(kNeedFit | kNeedStress) {}
   std::string name() const override { return "fig5"; }
-  int version() const override { return 1; }
+  int version() const override { return 2; }
   std::string description() const override {
     return "Fig. 5: surface stresses of the upper intruder against vartheta with their order-8 "
            "Fourier series";

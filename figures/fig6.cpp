@@ -1,5 +1,6 @@
-// Fig. 6: |x_i|, i = 1..35, of the Airy coefficients X fitted to the upper
-// intruder's surface stresses, on a log axis; open circles positive x_i,
+// Fig. 6: |x_i|, i = 1..35, of the Airy coefficients X fitted to the
+// intruders' surface stresses (the symmetric fit: the mean of the upper and
+// the mirrored lower intruder), on a log axis; open circles positive x_i,
 // filled circles negative (the caption).
 //
 // Inputs: the `fit` artifact of the first stress_fields point (X, X_err) and

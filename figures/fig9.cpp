@@ -2,10 +2,11 @@
 // larger on the outside (facing away from the other intruder) than on the
 // inside, which makes the y force attractive (paper Sec. 4, last paragraph).
 //
-// Inputs: the `stress` artifact of the first stress_fields point (the ring
-// samples surface/upper/yy with their standard errors over seeds, the ring
-// points surface/upper/{x,y}, F_drag, Delta). The abscissa (fig9.angle):
-//   polar    the polar angle theta of the ring point around the upper
+// Inputs: the `stress` artifact of the first stress_fields point
+// (surface/upper/yy with its standard errors over seeds, rotated from the
+// surface stresses of Fig. 5, the surface nodes surface/upper/{x,y},
+// F_drag, Delta). The abscissa (fig9.angle):
+//   polar    the polar angle theta of the surface node around the upper
 //            intruder's centre, from +x (the drag direction)
 //            counter-clockwise: outside is 0 < theta < pi, inside
 //            -pi < theta < 0 (default);
@@ -32,7 +33,7 @@ class Fig9Stage final : public StressFigureStage {
  public:
   Fig9Stage() : StressFigureStage(kNeedStress) {}
   std::string name() const override { return "fig9"; }
-  int version() const override { return 1; }
+  int version() const override { return 2; }
   std::string description() const override {
     return "Fig. 9: sigma_yy on the upper intruder's surface, outside against inside";
   }
@@ -87,8 +88,8 @@ class Fig9Stage final : public StressFigureStage {
     FigureOutput out;
     Table& t = out.table;
     t.add("theta_polar", "1",
-          "polar angle of the ring point around the upper intruder's centre (rad)");
-    t.add("theta_bipolar", "1", "bipolar angle vartheta of the ring point (rad)");
+          "polar angle of the surface node around the upper intruder's centre (rad)");
+    t.add("theta_bipolar", "1", "bipolar angle vartheta of the surface node (rad)");
     t.add("sigma_yy", "1", "sigma_yy / (F_drag/(pi d)) on the ring, compression positive");
     t.add("sigma_yy_err", "1", "its standard error over seeds");
     t.add("outside", "1", "1 on the side facing away from the other intruder (y > Delta/2)");
