@@ -908,8 +908,8 @@ class ReportBuilder {
                       ? fixed(settle_lo, 0)
                       : fixed(settle_lo, 0) + "–" + fixed(settle_hi, 0)) +
                  " t0 of settling";
-    r.ours = std::to_string(at_rest) + " of " + std::to_string(requested) +
-             " seeds at rest: drift ≤ " + sig(max_drift, 2) + " d over the " +
+    r.ours = std::to_string(at_rest) + " of " + std::to_string(requested) + " seeds at rest: " +
+             (max_drift > 0.0 ? "drift ≤ " + sig(max_drift, 2) + " d" : "no drift") + " over the " +
              fixed(s.scalar("window"), 0) + " t0 window (tolerance " +
              sig(s.scalar("drift_tolerance"), 2) + " d), " + settling;
     if (!creeping.empty())
@@ -1044,14 +1044,14 @@ class ReportBuilder {
     for (const char* g : {"upper/", "lower/", "mean/"}) {
       const std::vector<double>& direct = a->f64(std::string(g) + "force/direct");
       const std::vector<double>& surface = a->f64(std::string(g) + "force/surface");
-      const double airy_x = a->scalar(std::string(g) + "force/airy_x");
+      const std::vector<double>& airy = a->f64(std::string(g) + "force/airy");
+      const double mag = std::hypot(direct[0], direct[1]);
       surface_rel =
-          std::max(surface_rel, std::hypot(surface[0] - direct[0], surface[1] - direct[1]) /
-                                    std::hypot(direct[0], direct[1]));
-      airy_rel = std::max(airy_rel, std::fabs(airy_x - direct[0]) / std::fabs(direct[0]));
+          std::max(surface_rel, std::hypot(surface[0] - direct[0], surface[1] - direct[1]) / mag);
+      airy_rel = std::max(airy_rel, std::hypot(airy[0] - direct[0], airy[1] - direct[1]) / mag);
     }
     bal.ours = "surface integral within " + sig(100.0 * surface_rel, 2) +
-               "% of the contact force, Airy net force 2π tanh(ρ0/2)(E + G) within " +
+               "% of the contact force, Airy net force (2π tanh(ρ0/2)(E + G), −2πF) within " +
                sig(100.0 * airy_rel, 2) + "% (upper, lower, mean)";
     bal.ours_value = std::max(surface_rel, airy_rel);
     bal.verdict = surface_rel <= 0.01 && airy_rel <= 0.02 ? "agrees (≤ 1% and ≤ 2%)"

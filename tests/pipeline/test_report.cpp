@@ -300,7 +300,7 @@ TEST_F(ReportOnHandMadeCache, StressFieldRowsReadTheFitAndItsStressUpstream) {
     // The lower fit's surface integral is 2% off in x.
     a.put(g + "force/surface", {q.g == std::string("lower/") ? 1.02 * q.fx : q.fx, 0.001}, "k_n d",
           "");
-    a.put_scalar(g + "force/airy_x", 1.001 * q.fx, "k_n d", "");
+    a.put(g + "force/airy", {1.001 * q.fx, 0.001}, "k_n d", "");
   }
   a.put_scalar("E_consistent_over_load_pi", -0.8660254037844388, "1", "");
   std::vector<double> X(35, 1e-4 * unit), X_err(35, 1e-5 * unit);
