@@ -12,3 +12,7 @@ add_executable(bench_scaling bench_scaling.cpp)
 target_link_libraries(bench_scaling PRIVATE granudrag_dem granudrag_model)
 # The gather's loop exits against the branch predictor's capacity (docs/performance.md).
 add_executable(bench_gather bench_gather.cpp)
+# V(t) of the long drag runs of configs/steady-study.yaml (docs/steady-state.md);
+# built with the benchmarks, not run by make bench (it reads a filled cache).
+add_executable(study_steady study_steady.cpp)
+target_link_libraries(study_steady PRIVATE granudrag_pipeline granudrag_render)
