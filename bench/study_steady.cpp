@@ -12,8 +12,9 @@
 //    to V, with its standard error from the fit's residuals;
 //  * the laps: distance travelled over Lx when the run reached t_s;
 //  * from the final state at the end of the run and from that of the same
-//    point's run in the paper profile (drag.min_time, drag.max_time of
-//    configs/paper.yaml, found in the same cache when it was computed):
+//    point's shorter run (drag.min_time, drag.max_time of configs/paper.yaml,
+//    or --compare-min / --compare-max; found in the same cache when it was
+//    computed):
 //    the entrained band (the y-range where the disks' mean vx, in bins of
 //    1 d, exceeds V/2), the packing fraction ahead of the pair
 //    (R < x - x_I < R + 10 d, |y| < y_max + R over the intruders' rows),
@@ -22,12 +23,13 @@
 // window means over the last quarter's mean) into --out.
 //
 //   study_steady CONFIG [--cache DIR] [--out DIR] [--window T] [--band B]
-//                [--paper CONFIG]
+//                [--paper CONFIG] [--compare-min T] [--compare-max T]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -134,7 +136,7 @@ int main(int argc, char** argv) {
   fs::path cache = std::getenv("GRANUDRAG_CACHE") ? std::getenv("GRANUDRAG_CACHE") : "cache";
   fs::path out = "out/steady-study";
   std::string paper_path = "configs/paper.yaml";
-  double window = 5000.0, band = 0.02;
+  double window = 5000.0, band = 0.02, cmp_min = NAN, cmp_max = NAN;
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--cache")
@@ -147,6 +149,10 @@ int main(int argc, char** argv) {
       band = std::stod(v);
     else if (a == "--paper")
       paper_path = v;
+    else if (a == "--compare-min")
+      cmp_min = std::stod(v);
+    else if (a == "--compare-max")
+      cmp_max = std::stod(v);
     else {
       std::fprintf(stderr, "study_steady: unknown option %s\n", a.c_str());
       return 2;
@@ -155,6 +161,9 @@ int main(int argc, char** argv) {
   fs::create_directories(out);
   const io::Config cfg = io::load_config(config_path, model::paper_schema());
   const io::Config paper = io::load_config(paper_path, model::paper_schema());
+  if (std::isnan(cmp_min)) cmp_min = paper.real("drag.min_time");
+  if (std::isnan(cmp_max)) cmp_max = paper.real("drag.max_time");
+  std::printf("short runs compared: drag.min_time %g, drag.max_time %g\n", cmp_min, cmp_max);
   std::vector<std::string> targets;
   for (const auto& [name, e] : cfg.experiments())
     if (name.rfind("long_", 0) == 0) targets.push_back(name);
@@ -163,9 +172,10 @@ int main(int argc, char** argv) {
   const pipeline::Stage* drag_stage = pipeline::find_stage("drag");
 
   bench::CsvTable windows({"run", "t_start", "t_end", "V", "V_over_plateau", "laps"});
-  bench::CsvTable runs({"run", "duration", "plateau_V", "t_settle", "laps_at_settle",
-                        "drift_per_1e4_t0", "drift_err", "V_at_16000", "band_16000", "band_end",
-                        "phi_ahead_16000", "phi_ahead_end", "spin_16000", "spin_end"});
+  bench::CsvTable runs({"run", "duration", "plateau_V", "t_settle", "t_095", "t_098",
+                        "window_scatter", "laps_at_settle", "drift_per_1e4_t0", "drift_err",
+                        "V_at_16000", "short_run_end", "band_short", "band_end", "phi_ahead_short",
+                        "phi_ahead_end", "spin_short", "spin_end"});
   std::vector<bench::PlotSeries> curves;
   for (const auto& t : graph.tasks()) {
     if (t->stage->name() != "drag") continue;
@@ -175,6 +185,8 @@ int main(int argc, char** argv) {
                   config_path.c_str());
       continue;
     }
+    std::string run = t->label;  // a CSV cell: no commas
+    std::replace(run.begin(), run.end(), ',', ' ');
     const auto& time = a->f64("time");
     const auto& xs = a->f64("intruder_x");
     const std::size_t k = xs.size() / time.size();
@@ -204,6 +216,20 @@ int main(int argc, char** argv) {
       settle = i;
     }
     const double t_settle = settle < wv.size() ? wt[settle] - 0.5 * window : NAN;
+    // The end of the first window whose mean reaches 0.95 and 0.98 of the
+    // plateau, and the scatter of the window means over the second half.
+    auto reach = [&](double f) {
+      for (std::size_t i = 0; i < wv.size(); ++i)
+        if (wv[i] >= f * plateau) return wt[i] + 0.5 * window;
+      return std::numeric_limits<double>::quiet_NaN();
+    };
+    const double t95 = reach(0.95), t98 = reach(0.98);
+    double mean2 = 0.0, var2 = 0.0;
+    const std::size_t h = wv.size() / 2;
+    for (std::size_t i = h; i < wv.size(); ++i) mean2 += wv[i] / plateau;
+    mean2 /= static_cast<double>(wv.size() - h);
+    for (std::size_t i = h; i < wv.size(); ++i) var2 += std::pow(wv[i] / plateau - mean2, 2);
+    const double scatter = std::sqrt(var2 / static_cast<double>(wv.size() - h - 1));
     double laps_settle = NAN;
     if (settle < wv.size()) {
       const auto i = static_cast<std::size_t>(std::lower_bound(time.begin(), time.end(), t_settle) -
@@ -225,14 +251,19 @@ int main(int argc, char** argv) {
     for (std::size_t i = wv.size() / 2; i < wv.size(); ++i)
       res += std::pow(wv[i] - (icpt + slope * wt[i]), 2);
     const double slope_err = m > 2 ? std::sqrt(res / (m - 2) / (sxx - sx * sx / m)) : NAN;
-    // V at 16000 t0 (the paper profile's run length): its last window.
+    // V over the window that ends at 16000 t0 (the paper profile's run
+    // length before the study).
     double v16 = NAN;
-    for (std::size_t i = 0; i < wv.size(); ++i)
-      if (std::fabs(wt[i] + 0.5 * window - 16000.0) < 0.5 * window) v16 = wv[i];
+    if (T >= 16000.0) {
+      const auto i0 = static_cast<std::size_t>(
+          std::lower_bound(time.begin(), time.end(), 16000.0 - window) - time.begin());
+      const auto i1 = static_cast<std::size_t>(std::lower_bound(time.begin(), time.end(), 16000.0) -
+                                               time.begin());
+      if (i1 < N && i1 > i0) v16 = (lead(i1) - lead(i0)) / (time[i1] - time[i0]);
+    }
     // The paper profile's run of the same point.
-    io::Config pc = t->config.with({{"drag.min_time", paper.real("drag.min_time")},
-                                    {"drag.max_time", paper.real("drag.max_time")}},
-                                   "paper profile");
+    io::Config pc =
+        t->config.with({{"drag.min_time", cmp_min}, {"drag.max_time", cmp_max}}, "short run");
     pipeline::TaskGraph g2;
     const pipeline::Task& pt = g2.add(*drag_stage, pc);
     auto pa = store.load("drag", pt.key);
@@ -241,29 +272,34 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < wv.size(); ++i) {
       const auto j = static_cast<std::size_t>(
           std::lower_bound(time.begin(), time.end(), wt[i] + 0.5 * window) - time.begin());
-      windows.row({t->label, num(wt[i] - 0.5 * window, 6), num(wt[i] + 0.5 * window, 6),
-                   num(wv[i], 5), num(wv[i] / plateau, 4),
-                   num((lead(std::min(j, N - 1)) - lead(0)) / lx, 4)});
+      windows.row({run, num(wt[i] - 0.5 * window, 6), num(wt[i] + 0.5 * window, 6), num(wv[i], 5),
+                   num(wv[i] / plateau, 4), num((lead(std::min(j, N - 1)) - lead(0)) / lx, 4)});
     }
     auto band_text = [](const StateObservables& o) {
       return o.present ? num(o.band_lo, 3) + ".." + num(o.band_hi, 3) : std::string("-");
     };
-    runs.row({t->label, num(T, 6), num(plateau, 5), num(t_settle, 5), num(laps_settle, 3),
-              num(slope * 1e4 / plateau, 3), num(slope_err * 1e4 / plateau, 2), num(v16, 5),
-              band_text(s16), band_text(send), num(s16.phi_ahead, 3), num(send.phi_ahead, 3),
-              num(s16.spin, 3), num(send.spin, 3)});
+    runs.row({run, num(T, 6), num(plateau, 5), num(t_settle, 5), num(t95, 5), num(t98, 5),
+              num(scatter, 3), num(laps_settle, 3), num(slope * 1e4 / plateau, 3),
+              num(slope_err * 1e4 / plateau, 2), num(v16, 5),
+              pa ? num(pa->f64("time").back(), 6) : std::string("-"), band_text(s16),
+              band_text(send), num(s16.phi_ahead, 3), num(send.phi_ahead, 3), num(s16.spin, 3),
+              num(send.spin, 3)});
     std::printf(
         "%s: plateau V = %.5f (last quarter), settles (within %.0f%%) at t = %s t0 after %s laps; "
-        "second-half drift %s +- %s per 1e4 t0; V at 16000 t0 = %s (%s of the plateau)\n",
+        "second-half drift %s +- %s per 1e4 t0; V over the window ending at 16000 t0 = %s (%s of "
+        "the plateau); 0.95 of "
+        "it by %s t0, 0.98 by %s t0; window scatter %s\n",
         t->label.c_str(), plateau, 100 * band, num(t_settle, 5).c_str(),
         num(laps_settle, 3).c_str(), num(slope * 1e4 / plateau, 3).c_str(),
         num(slope_err * 1e4 / plateau, 2).c_str(), num(v16, 4).c_str(),
-        num(v16 / plateau, 3).c_str());
+        num(v16 / plateau, 3).c_str(), num(t95, 5).c_str(), num(t98, 5).c_str(),
+        num(scatter, 2).c_str());
     std::printf(
-        "    band |vx| > V/2: %s (16000 t0) -> %s (end); phi ahead %s -> %s; mean |omega| %s -> "
-        "%s\n",
-        band_text(s16).c_str(), band_text(send).c_str(), num(s16.phi_ahead, 3).c_str(),
-        num(send.phi_ahead, 3).c_str(), num(s16.spin, 3).c_str(), num(send.spin, 3).c_str());
+        "    band |vx| > V/2: %s (end of the short run, %s t0) -> %s (end); phi ahead %s -> %s; "
+        "mean |omega| %s -> %s\n",
+        band_text(s16).c_str(), pa ? num(pa->f64("time").back(), 6).c_str() : "-",
+        band_text(send).c_str(), num(s16.phi_ahead, 3).c_str(), num(send.phi_ahead, 3).c_str(),
+        num(s16.spin, 3).c_str(), num(send.spin, 3).c_str());
     bench::PlotSeries c;
     c.label = t->label;
     c.cost = wt;

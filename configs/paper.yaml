@@ -36,13 +36,15 @@ equilibrate:
 drag:
   force: 2.5e-2        # k_n d
   sample_interval: 1.0
-  # Run length (docs/reproduction.md, "Drag law and yield force"). With rotating
-  # disks V relaxes over ~5000 t0 at F = 0.03-0.04 and ~8000 t0 at 0.05 (12000 t0
-  # runs, Delta = 20d): before min_time the stop rule cannot see the plateau and
-  # would accept a still-rising V. A run that reaches max_time is flagged
-  # (steady: stop_reason max_time, quality) rather than extended.
-  min_time: 8000.0
-  max_time: 16000.0
+  # Run length (docs/steady-state.md, "Long runs"). Runs to 1e5 t0 show that V
+  # settles at every sampled point: two intruders reach 0.95 of their plateau by
+  # 1-1.5e4 t0 and 0.98 by 1.5-3.5e4 t0, three intruders only by 2.5e4 and 3e4 t0
+  # (at 1.6e4 t0 they are 13% below it). Before min_time the stop rule cannot
+  # accept a V that is still rising by these few per cent; max_time leaves the
+  # slowest points room to pass the stationarity test. A run that reaches
+  # max_time is flagged (steady: stop_reason max_time, quality).
+  min_time: 20000.0
+  max_time: 50000.0
   target_rel_error: 0.02
 steady:
   truncation: mser5
