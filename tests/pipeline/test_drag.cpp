@@ -40,9 +40,10 @@ std::optional<io::ArtifactData> run_and_load(const io::Config& cfg,
 }  // namespace
 
 // F = 0.05 k_n d per intruder is ~2.5 F_Y (F_Y ~ 0.02 with rotation): the
-// pair moves. In the first ~1000 t0 the speed is 0.018-0.024 d/t0 (it keeps
-// rising slowly for ~5000 t0 in long runs, so V here is a transient speed);
-// bounds 0.01 < V < 0.04 leave room for the profile's run length.
+// pair moves. Over its first 1000 t0 it averages 0.018-0.024 d/t0 (long runs
+// settle at 0.058 after 2e4 t0, docs/steady-state.md, so V here is a
+// transient speed); 0.015 < V < 0.03 holds that band with a margin and fails
+// a factor-2 change of the drag.
 TEST(DragRun, AboveYieldThePairMoves) {
   TempDir cache;
   io::Config cfg = ci_config().with({{"drag.force", 0.05}, {"drag.max_time", 1000.0}}, "test");
@@ -51,8 +52,8 @@ TEST(DragRun, AboveYieldThePairMoves) {
   EXPECT_EQ(steady->attribute("state"), "moving") << steady->attribute("state_reason");
   EXPECT_NE(steady->attribute("stop_reason"), "stuck");
   const double V = steady->scalar("V");
-  EXPECT_GT(V, 0.01);
-  EXPECT_LT(V, 0.04);
+  EXPECT_GT(V, 0.015);
+  EXPECT_LT(V, 0.03);
   EXPECT_GT(steady->scalar("V_ci_lo"), 0.0);
   EXPECT_GT(steady->scalar("displacement"), 5.0);
   EXPECT_TRUE(std::isfinite(steady->scalar("geweke_z")));
@@ -77,11 +78,14 @@ TEST(DragRun, BelowYieldThePairIsStuck) {
   EXPECT_EQ(steady->attribute("quality"), "stuck");
   EXPECT_EQ(steady->i64("steady").at(0), 0);
   EXPECT_LT(std::abs(steady->scalar("V_tail")), 2e-3);  // < 1 d per 500 t0
-  EXPECT_LT(steady->scalar("duration"), 1500.0);         // ended by the stop rule
+  EXPECT_LT(steady->scalar("duration"), 1500.0);        // ended by the stop rule
 }
 
 // The ci profile's fig4 search at mu_b = 0.2 (Delta = 15d): Done with a
-// bracket of width <= 50% of F_lo, between the stuck and the moving run above.
+// bracket of width <= 50% of F_lo ([0.018, 0.027] today), which must hold the
+// full profile's F_Y over four packings (0.0186-0.0208, brackets of 3%) and
+// stay below 0.03: without disk rotation F_Y is 0.039, and a factor 2 either
+// way leaves [0.015, 0.03].
 TEST(DragRun, CiYieldSearchBracketsTheYieldForce) {
   TempDir cache;
   auto y = run_and_load(ci_config(), {"fig4_yield"}, cache.path, "yield");
@@ -90,7 +94,9 @@ TEST(DragRun, CiYieldSearchBracketsTheYieldForce) {
   const double lo = y->scalar("F_lo"), hi = y->scalar("F_hi");
   EXPECT_LT(lo, hi);
   EXPECT_LE(hi - lo, 0.5 * lo * (1 + 1e-12));
-  EXPECT_GE(lo, 0.01);
-  EXPECT_LE(hi, 0.05);
+  EXPECT_GE(lo, 0.015);
+  EXPECT_LE(hi, 0.03);
+  EXPECT_LE(lo, 0.0185);  // below every packing's stuck end (0.01856 the lowest) ...
+  EXPECT_GE(hi, 0.0209);  // ... and above every moving end (0.02081 the highest)
   EXPECT_NEAR(y->scalar("F_Y_over_mu_b_m_g"), y->scalar("F_Y") / (0.2 * 1e-4), 1e-6);
 }
