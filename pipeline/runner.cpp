@@ -2,10 +2,13 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <ctime>
 #include <deque>
+#include <filesystem>
+#include <limits>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -57,13 +60,66 @@ StageResult run_search(const SearchStage& search, const Task& t, const TaskGraph
         if (o.kind == TaskOutcome::Kind::Failed) why = o.message;
       throw std::runtime_error("probe " + pt.label + " failed: " + why);
     }
-    auto data = store.load(probe_stage->name(), pt.key, [&](const std::string& w) { board.log(w); });
+    auto data =
+        store.load(probe_stage->name(), pt.key, [&](const std::string& w) { board.log(w); });
     if (!data) throw std::runtime_error("probe " + pt.label + " vanished from the cache");
     probe_data.push_back(std::move(*data));
     probes.push_back(Probe{*next, pt.key, &probe_data.back()});
     ctx.set_probes(probes);
   }
   return search.run(ctx);
+}
+
+// The key of the cached artifact a task of a stage with extendable_keys()
+// may continue: same stage, version and upstream keys, every parameter equal
+// except the extendable ones, which are no larger (the first strictly
+// smaller); among those the one with the largest first extendable value.
+// Only the artifacts' attributes are read; the caller loads (and verifies)
+// the one chosen.
+std::optional<std::string> extendable_artifact(const Task& t, const ArtifactStore& store) {
+  const std::vector<std::string> keys = t.stage->extendable_keys();
+  if (keys.empty()) return std::nullopt;
+  std::optional<std::string> best;
+  double best_value = -std::numeric_limits<double>::infinity();
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(store.root() / t.stage->name(), ec)) {
+    if (e.path().extension() != ".h5") continue;
+    Manifest m;
+    try {
+      const auto attrs = io::read_artifact_attributes(e.path().string());
+      const auto it = attrs.find(kAttrManifest);
+      if (it == attrs.end()) continue;
+      m = Manifest::parse(it->second);
+    } catch (const std::exception&) {
+      continue;  // damaged or being written: not a candidate
+    }
+    if (m.stage != t.manifest.stage || m.version != t.manifest.version ||
+        m.upstream != t.manifest.upstream || m.params.size() != t.manifest.params.size())
+      continue;
+    bool same = true;
+    for (const auto& [k, v] : t.manifest.params) {
+      const auto it = m.params.find(k);
+      if (it == m.params.end()) {
+        same = false;
+        break;
+      }
+      if (std::find(keys.begin(), keys.end(), k) == keys.end()) {
+        same = same && it->second == v;
+      } else {
+        const double* mine = std::get_if<double>(&v);
+        const double* theirs = std::get_if<double>(&it->second);
+        same = same && mine && theirs && (k == keys.front() ? *theirs < *mine : *theirs <= *mine);
+      }
+      if (!same) break;
+    }
+    if (!same) continue;
+    const double value = std::get<double>(m.params.at(keys.front()));
+    if (value > best_value) {
+      best_value = value;
+      best = e.path().stem().string();
+    }
+  }
+  return best;
 }
 
 }  // namespace
@@ -106,13 +162,21 @@ TaskOutcome compute_task(const Task& t, const TaskGraph& graph, ArtifactStore& s
     }
     for (auto& [name, d] : loaded) inputs[name] = &d;
     StageResult result;
+    std::string extended_from;
     if (const auto* search = dynamic_cast<const SearchStage*>(t.stage)) {
       result = run_search(*search, t, graph, inputs, store, options, board);
     } else {
+      std::optional<io::ArtifactData> shorter;
+      if (const auto key = extendable_artifact(t, store)) {
+        shorter = store.load(stage, *key, warn);
+        if (shorter) extended_from = *key;
+      }
       auto progress = board.start(t.label);
       StageContext ctx(*t.stage, t.config, inputs, *progress, options.threads);
       ctx.set_input_names(t.input_order);
+      if (shorter) ctx.set_extend_from(&*shorter);
       result = t.stage->run(ctx);
+      if (shorter && !result.extended) extended_from.clear();
     }
     result.data.set_attribute(kAttrSummary, result.summary.dump());
     Provenance prov;
@@ -121,6 +185,8 @@ TaskOutcome compute_task(const Task& t, const TaskGraph& graph, ArtifactStore& s
     prov.threads = options.threads;
     prov.finished_utc = utc_now();
     prov.host = hostname();
+    prov.extended_from = extended_from;
+    if (!extended_from.empty()) board.log(t.label + ": continued " + extended_from.substr(0, 12));
     if (options.lock_artifacts) {
       out.path = store.save(t.manifest, t.label, std::move(result.data), prov);
     } else {
@@ -225,7 +291,8 @@ void LocalExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const 
     cv.notify_all();
   };
 
-  int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(std::max<std::size_t>(n, 1))));
+  int jobs =
+      std::max(1, std::min<int>(options.jobs, static_cast<int>(std::max<std::size_t>(n, 1))));
   std::vector<std::thread> pool;
   for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
   worker();
@@ -262,10 +329,18 @@ RunSummary run_graph(const TaskGraph& graph, ArtifactStore& store, const RunOpti
 
   for (const auto& o : summary.outcomes) {
     switch (o.kind) {
-      case TaskOutcome::Kind::Cached: ++summary.cached; break;
-      case TaskOutcome::Kind::Computed: ++summary.computed; break;
-      case TaskOutcome::Kind::Failed: ++summary.failed; break;
-      case TaskOutcome::Kind::Skipped: ++summary.skipped; break;
+      case TaskOutcome::Kind::Cached:
+        ++summary.cached;
+        break;
+      case TaskOutcome::Kind::Computed:
+        ++summary.computed;
+        break;
+      case TaskOutcome::Kind::Failed:
+        ++summary.failed;
+        break;
+      case TaskOutcome::Kind::Skipped:
+        ++summary.skipped;
+        break;
     }
   }
   return summary;
@@ -273,10 +348,14 @@ RunSummary run_graph(const TaskGraph& graph, ArtifactStore& store, const RunOpti
 
 const char* state_name(TaskStatus::State s) {
   switch (s) {
-    case TaskStatus::State::Cached: return "cached";
-    case TaskStatus::State::Missing: return "missing";
-    case TaskStatus::State::Stale: return "stale";
-    case TaskStatus::State::Corrupt: return "corrupt";
+    case TaskStatus::State::Cached:
+      return "cached";
+    case TaskStatus::State::Missing:
+      return "missing";
+    case TaskStatus::State::Stale:
+      return "stale";
+    case TaskStatus::State::Corrupt:
+      return "corrupt";
   }
   return "?";
 }

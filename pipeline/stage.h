@@ -59,6 +59,12 @@ class StageContext {
   // The names of this task's inputs, in the order Stage::inputs() listed them.
   const std::vector<std::string>& input_names() const { return input_names_; }
   void set_input_names(std::vector<std::string> names) { input_names_ = std::move(names); }
+  // For a stage with extendable_keys(): a cached artifact of the same task
+  // made with smaller values of those keys (set by the runner), or null. The
+  // stage may continue it, provided the result is bit for bit the one it
+  // would compute from scratch; otherwise it ignores it.
+  const io::ArtifactData* extend_from() const { return extend_from_; }
+  void set_extend_from(const io::ArtifactData* a) { extend_from_ = a; }
   // For a SearchStage: the probes run so far (set by the runner).
   const std::vector<Probe>& probes() const { return probes_; }
   void set_probes(std::vector<Probe> p) { probes_ = std::move(p); }
@@ -75,6 +81,7 @@ class StageContext {
   int threads_;
   std::vector<Probe> probes_;
   std::vector<std::string> input_names_;
+  const io::ArtifactData* extend_from_ = nullptr;
 };
 
 // A file a stage publishes into the run's output folder (a figure's PNG and
@@ -87,6 +94,7 @@ struct ExportFile {
 struct StageResult {
   io::ArtifactData data;
   nlohmann::json summary = nlohmann::json::object();  // headline numbers
+  bool extended = false;  // run() continued ctx.extend_from() (recorded in the provenance only)
 };
 
 // One input of a task: the artifact of `stage` evaluated at this task's
@@ -113,6 +121,12 @@ class Stage {
   // The parameter keys this stage reads (and only these enter its key).
   virtual std::vector<std::string> keys() const = 0;
   virtual StageResult run(const StageContext& ctx) const = 0;
+  // Real-valued keys (among keys()) whose larger value may continue a
+  // cached artifact made with smaller ones (a longer run of the same drag):
+  // the runner then hands that artifact to run() as ctx.extend_from(). The
+  // first key orders the candidates (the largest value is taken). Default:
+  // none.
+  virtual std::vector<std::string> extendable_keys() const { return {}; }
   // Files published from this stage's artifact (default: none).
   virtual bool has_exports() const { return false; }
   virtual std::vector<ExportFile> exports(const io::ArtifactData&) const { return {}; }

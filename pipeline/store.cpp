@@ -218,6 +218,7 @@ fs::path ArtifactStore::save(const Manifest& manifest, const std::string& task_l
                          {"finished_utc", provenance.finished_utc},
                          {"host", provenance.host},
                          {"task", task_label}};
+  if (!provenance.extended_from.empty()) prov["extended_from"] = provenance.extended_from;
   write_file_atomically(root_ / manifest.stage / (key + ".run.json"), prov.dump(2) + "\n");
   nlohmann::json record = {{"task", task_label}, {"key", key}, {"manifest", manifest.canonical()}};
   write_file_atomically(task_record_path(manifest.stage, task_label), record.dump(2) + "\n");
@@ -236,6 +237,7 @@ std::optional<Provenance> ArtifactStore::provenance(const std::string& stage,
     out.threads = j.value("threads", 1);
     out.finished_utc = j.value("finished_utc", "");
     out.host = j.value("host", "");
+    out.extended_from = j.value("extended_from", "");
     return out;
   } catch (const std::exception&) {
     return std::nullopt;

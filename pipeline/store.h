@@ -47,6 +47,7 @@ struct Provenance {
   int threads = 1;
   std::string finished_utc;
   std::string host;
+  std::string extended_from;  // key of the cached shorter run this one continued ("" if none)
 };
 
 class ArtifactLock {

@@ -15,7 +15,19 @@
 // drag.snapshot_pairs pairs of position snapshots drag.snapshot_gap apart are
 // taken for the displacement figure (none by default: a figure that needs
 // none gets none). The final state is stored so later stages can continue.
+//
+// Extend, don't restart. drag.max_time and drag.min_time are extendable
+// keys: when the cache holds the same run made with a smaller max_time (and
+// a min_time no larger) that ended on max_time without snapshots, the runner
+// hands it over and the run continues from its final state and samples. The
+// stop checks stay at the same sample counts (multiples of the check
+// interval from the start), and the shorter run passed every check before
+// its end without stopping under a min_time no larger than this one's, so
+// none of those checks would stop this run either: the artifact is bit for
+// bit the one a run from t = 0 writes (test
+// ExtendingARunEqualsRunningItInOneGo).
 #include <cmath>
+#include <memory>
 
 #include "analysis/steady.h"
 #include "pipeline/dem_bridge.h"
@@ -33,22 +45,32 @@ class DragStage final : public Stage {
     return "intruders dragged at F_drag: x(t), V(t), resistance and lift per intruder";
   }
   std::vector<std::string> upstream() const override { return {"size", "equilibrate"}; }
+  std::vector<std::string> extendable_keys() const override {
+    return {"drag.max_time", "drag.min_time"};
+  }
   std::vector<std::string> keys() const override {
-    return join_keys({scene_keys(), dynamics_keys(),
-                      {"drag.force", "drag.sample_interval", "drag.max_time",
-                       "drag.target_rel_error", "drag.min_time", "drag.check_interval",
-                       "drag.snapshot_pairs",
-                       "drag.snapshot_gap", "steady.truncation", "steady.stuck_displacement",
-                       "steady.stuck_window"}});
+    return join_keys(
+        {scene_keys(),
+         dynamics_keys(),
+         {"drag.force", "drag.sample_interval", "drag.max_time", "drag.target_rel_error",
+          "drag.min_time", "drag.check_interval", "drag.snapshot_pairs", "drag.snapshot_gap",
+          "steady.truncation", "steady.stuck_displacement", "steady.stuck_window"}});
   }
 
   StageResult run(const StageContext& ctx) const override {
     dem::Scene scene = scene_from(ctx, ctx.input("size"));
     dem::DynamicsParams dyn = dynamics_from(ctx, scene);
     dyn.drag_force = ctx.real("drag.force");
-    dem::Simulation sim(scene, dyn, get_state(ctx.input("equilibrate"), "state"));
+    const dem::State start = get_state(ctx.input("equilibrate"), "state");
+    // The shorter run this one may continue (see the header).
+    const io::ArtifactData* prev = ctx.extend_from();
+    if (prev &&
+        !(prev->has_attribute("stop_reason") && prev->attribute("stop_reason") == "max_time" &&
+          !prev->has("snapshots/x") && prev->has("final_state/x")))
+      prev = nullptr;
+    auto sim_ptr = std::make_unique<dem::Simulation>(scene, dyn, start);
+    const double dt = sim_ptr->dt();
 
-    const double dt = sim.dt();
     const auto every =
         std::max<std::int64_t>(1, std::llround(ctx.real("drag.sample_interval") / dt));
     const double sample_dt = static_cast<double>(every) * dt;
@@ -56,7 +78,7 @@ class DragStage final : public Stage {
         std::max<std::int64_t>(1, std::llround(ctx.real("drag.check_interval") / sample_dt));
     const auto max_samples = static_cast<std::int64_t>(ctx.real("drag.max_time") / sample_dt);
     const auto min_samples = static_cast<std::int64_t>(ctx.real("drag.min_time") / sample_dt);
-    const int n_int = sim.n_intruders();
+    const int n_int = sim_ptr->n_intruders();
 
     analysis::StopOptions stop;
     stop.target_relative_error = ctx.real("drag.target_rel_error");
@@ -68,7 +90,7 @@ class DragStage final : public Stage {
 
     std::vector<double> t, x, vx, fx, fy;  // x, vx, fx, fy: samples x intruders, row-major
     std::vector<double> lead_x;            // intruder 0 (the group's) position
-    const double t_start = sim.time();
+    const double t_start = start.time;
     auto record = [&](dem::Simulation& s) {
       dem::IntruderSample smp = s.sample_intruders();
       t.push_back(smp.time - t_start);
@@ -80,14 +102,34 @@ class DragStage final : public Stage {
       }
       lead_x.push_back(smp.x[0]);
     };
-    sim.sample_intruders();  // resets the force average
-    record(sim);
+    std::int64_t samples = 0;
+    if (prev && prev->scalar("sample_dt") == sample_dt && prev->scalar("dt") == dt &&
+        static_cast<std::int64_t>(prev->f64("time").size()) - 1 <= max_samples) {
+      sim_ptr = std::make_unique<dem::Simulation>(scene, dyn, get_state(*prev, "final_state"));
+      t = prev->f64("time");
+      x = prev->f64("intruder_x");
+      vx = prev->f64("intruder_vx");
+      fx = prev->f64("intruder_fx");
+      fy = prev->f64("intruder_fy");
+      for (std::size_t i = 0; i < t.size(); ++i)
+        lead_x.push_back(x[i * static_cast<std::size_t>(n_int)]);
+      samples = static_cast<std::int64_t>(t.size()) - 1;
+    } else {
+      prev = nullptr;
+    }
+    dem::Simulation& sim = *sim_ptr;
+    if (!prev) {
+      sim.sample_intruders();  // resets the force average
+      record(sim);
+    }
 
     analysis::StopDecision decision;
-    std::int64_t samples = 0;
+    if (prev && samples >= max_samples) decision = analysis::check_stop(lead_x, sample_dt, stop);
     TaskProgress& progress = ctx.progress();
     while (samples < max_samples) {
-      std::int64_t chunk = std::min(check_samples, max_samples - samples);
+      // Up to the next multiple of the check interval (a continued run may
+      // start between two).
+      std::int64_t chunk = std::min(check_samples - samples % check_samples, max_samples - samples);
       sim.run_sampled(chunk * every, every, record);
       samples += chunk;
       progress.update(static_cast<double>(samples) * sample_dt,
@@ -101,6 +143,7 @@ class DragStage final : public Stage {
                                                                                    : "max_time";
 
     StageResult out;
+    out.extended = prev != nullptr;
     auto& d = out.data;
     const auto n = static_cast<std::uint64_t>(t.size());
     const auto k = static_cast<std::uint64_t>(n_int);
@@ -114,11 +157,14 @@ class DragStage final : public Stage {
     d.put("intruder_fy", fy, "k_n d",
           "contact force along y on each intruder, averaged over the interval [sample, intruder]",
           {n, k});
-    d.put("intruder_y", [&] {
-      std::vector<double> ys;
-      for (int i = 0; i < n_int; ++i) ys.push_back(dem::intruder_y(scene, i));
-      return ys;
-    }(), "d", "fixed y of each intruder");
+    d.put(
+        "intruder_y",
+        [&] {
+          std::vector<double> ys;
+          for (int i = 0; i < n_int; ++i) ys.push_back(dem::intruder_y(scene, i));
+          return ys;
+        }(),
+        "d", "fixed y of each intruder");
     d.put_scalar("sample_dt", sample_dt, "sqrt(m/k_n)", "time between samples");
     d.put_scalar("dt", dt, "sqrt(m/k_n)", "time step");
     d.put_scalar("F_drag", dyn.drag_force, "k_n d", "drag force on each intruder");

@@ -100,3 +100,49 @@ TEST(DragRun, CiYieldSearchBracketsTheYieldForce) {
   EXPECT_GE(hi, 0.0209);  // ... and above every moving end (0.02081 the highest)
   EXPECT_NEAR(y->scalar("F_Y_over_mu_b_m_g"), y->scalar("F_Y") / (0.2 * 1e-4), 1e-6);
 }
+
+// Extend, don't restart: a run asked for with a larger drag.max_time (and a
+// larger drag.min_time) continues the cached shorter run that ended on its
+// max_time, and writes bit for bit the artifact of a run made in one go;
+// the provenance names the run it continued. The target error is out of
+// reach, so neither run stops early; the short run's max_time (1050 t0) is
+// not a multiple of the 100 t0 check interval, so the continued run must
+// first step to the next check.
+TEST(DragRun, ExtendingARunEqualsRunningItInOneGo) {
+  auto bytes = [&](const std::filesystem::path& p) { return granudrag::testing::slurp(p); };
+  io::Config base = ci_config().with(
+      {{"drag.force", 0.05}, {"drag.target_rel_error", 1e-6}, {"drag.min_time", 300.0}}, "test");
+  const io::Config shorter = base.with({{"drag.max_time", 1050.0}}, "test");
+  const io::Config longer =
+      base.with({{"drag.max_time", 1600.0}, {"drag.min_time", 400.0}}, "test");
+  TempDir one_go, extended;
+  // One go.
+  auto a = run_and_load(longer, {"drag"}, one_go.path, "drag");
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->attribute("stop_reason"), "max_time");
+  // Short, then long.
+  auto s = run_and_load(shorter, {"drag"}, extended.path, "drag");
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->attribute("stop_reason"), "max_time");
+  auto b = run_and_load(longer, {"drag"}, extended.path, "drag");
+  ASSERT_TRUE(b);
+  auto g = pipeline::TaskGraph::build(longer, {"drag"});
+  const pipeline::Task* drag = nullptr;
+  for (const auto& t : g.tasks())
+    if (t->stage->name() == "drag") drag = t.get();
+  ASSERT_TRUE(drag);
+  auto gs = pipeline::TaskGraph::build(shorter, {"drag"});
+  std::string short_key;
+  for (const auto& t : gs.tasks())
+    if (t->stage->name() == "drag") short_key = t->key;
+  const auto prov = pipeline::ArtifactStore(extended.path).provenance("drag", drag->key);
+  ASSERT_TRUE(prov);
+  EXPECT_EQ(prov->extended_from, short_key);
+  EXPECT_EQ(pipeline::ArtifactStore(one_go.path).provenance("drag", drag->key)->extended_from, "");
+  EXPECT_EQ(a->f64("time").size(), b->f64("time").size());
+  EXPECT_EQ(a->f64("intruder_x"), b->f64("intruder_x"));
+  EXPECT_EQ(a->f64("intruder_fx"), b->f64("intruder_fx"));
+  EXPECT_EQ(a->f64("final_state/x"), b->f64("final_state/x"));
+  const auto path = pipeline::ArtifactStore(one_go.path).path_for("drag", drag->key);
+  EXPECT_EQ(bytes(path), bytes(pipeline::ArtifactStore(extended.path).path_for("drag", drag->key)));
+}
