@@ -146,6 +146,7 @@ struct SteadyPoint {
   double delta = 0, phi = 0, force = 0;
   double v = 0, v_error = 0;  // V as drawn: 0 +- 0 for a stuck run
   bool stuck = false;
+  bool steady = false;  // the steady stage's quality: converged and stationary
   std::vector<double> lift, lift_error;
 };
 
@@ -627,6 +628,7 @@ class ReportBuilder {
       p.phi = t->config.real("scene.phi");
       p.force = a->scalar("F_drag");
       p.stuck = a->has_attribute("state") && a->attribute("state") == "stuck";
+      p.steady = a->has_attribute("quality") && a->attribute("quality") == "steady";
       p.v = p.stuck ? 0.0 : a->scalar("V");
       p.v_error = p.stuck ? 0.0 : a->scalar("V_error");
       if (a->has("lift")) p.lift = a->f64("lift");
@@ -673,6 +675,51 @@ class ReportBuilder {
     const auto delta_series = group(delta_points);
     const auto two_series = group(two_points);
     const double base_phi = config_.real("scene.phi");
+
+    // How many moving points of Figs. 2 and A.1 have a steady V.
+    {
+      ReportRow& r = add("fv.converged", "moving points with a steady V (Figs. 2, A.1)",
+                         "steady speeds (Sec. 3.1)", kNoValue, n);
+      std::vector<const Task*> single_tasks = experiment("fig2_single", "steady");
+      std::size_t single_cached = 0;
+      std::vector<SteadyPoint> all = two_points;
+      for (const auto& p : steady_points(single_tasks, &single_cached)) all.push_back(p);
+      for (const auto& p : three_points) all.push_back(p);
+      std::vector<std::string> parts;
+      std::vector<const Series*> used;
+      std::size_t moving = 0, steady = 0;
+      const auto series = group(all);
+      for (const auto& [key, s] : series) {
+        std::size_t m = 0, k = 0;
+        for (const auto& [f, p] : s) {
+          if (p.stuck) continue;
+          ++m;
+          if (p.steady) ++k;
+        }
+        const int ni = std::get<0>(key);
+        const std::string name = ni == 1   ? "one"
+                                 : ni == 3 ? "three"
+                                           : "Δ = " + sig(std::get<1>(key)) + "d";
+        parts.push_back(name +
+                        (std::get<2>(key) != base_phi ? ", φ = " + sig(std::get<2>(key)) : "") +
+                        ": " + std::to_string(k) + "/" + std::to_string(m));
+        moving += m;
+        steady += k;
+        used.push_back(&s);
+      }
+      if (moving == 0) {
+        r.verdict = not_computed("no moving point cached");
+      } else {
+        const double share = static_cast<double>(steady) / static_cast<double>(moving);
+        r.ours = std::to_string(steady) + " of " + std::to_string(moving) + " (" +
+                 fixed(100.0 * share, 0) + "%): " + join(parts, "; ");
+        r.ours_value = share;
+        r.verdict = share >= 0.9 ? "agrees (at least 90% steady)"
+                                 : "differs: " + std::to_string(moving - steady) +
+                                       " moving points without a steady V";
+        r.cost = compute_cost(tasks_of(used), store_);
+      }
+    }
 
     // Delta independence of F_Y from the curves: stuck/moving per Delta.
     {

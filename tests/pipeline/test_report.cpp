@@ -249,9 +249,10 @@ TEST_F(ReportOnHandMadeCache, YieldForceWithItsBracketAndItsProbesCost) {
 
 TEST_F(ReportOnHandMadeCache, MissingArtifactsAreNotComputed) {
   const Report r = make_report(config, "configs/ci.yaml", store);
-  for (const char* id : {"yield.F_Y", "stress.static", "fit.E", "fit.E_load", "fit.B1",
-                         "fit.dominant", "fit.force_balance", "fit.lambda_fit",
-                         "fit.lambda_two_term", "lift.stuck", "fv.three_vs_two", "fv.order_phi"})
+  for (const char* id :
+       {"yield.F_Y", "stress.static", "fit.E", "fit.E_load", "fit.B1", "fit.dominant",
+        "fit.force_balance", "fit.lambda_fit", "fit.lambda_two_term", "lift.stuck",
+        "fv.three_vs_two", "fv.order_phi", "fv.converged"})
     EXPECT_EQ(row(r, id).verdict.rfind("not computed", 0), 0u) << id << ": " << row(r, id).verdict;
   EXPECT_EQ(row(r, "fit.E").verdict, "not computed (run make paper PROFILE=ci)");
   EXPECT_EQ(row(r, "fit.E").cost.tasks, 0);
@@ -394,10 +395,22 @@ TEST_F(ReportOnHandMadeCache, SpeedOrderingsUseTheMeansAndTheirErrors) {
   EXPECT_TRUE(contains(lift.ours, "1 attractive (F = 0.05), 0 repulsive")) << lift.ours;
   EXPECT_EQ(lift.verdict, "agrees");
 
+  // None of the three moving points carries the steady flag.
+  const ReportRow& conv = row(r, "fv.converged");
+  EXPECT_TRUE(contains(conv.ours, "0 of 3 (0%)")) << conv.ours;
+  EXPECT_EQ(conv.verdict, "differs: 3 moving points without a steady V");
+
   // A reversal within errors is not a verdict either way.
   save(store, *three_at_005, steady_artifact(0.05, 0.029, 0.001, "moving"), 5.0);
   const Report again = make_report(config, "configs/ci.yaml", store);
   EXPECT_EQ(row(again, "fv.three_vs_two").verdict, "not resolved (within 2σ at every force)");
+  io::ArtifactData flagged = steady_artifact(0.05, 0.029, 0.001, "moving");
+  flagged.set_attribute("quality", "steady");
+  save(store, *three_at_005, flagged, 5.0);
+  const Report third = make_report(config, "configs/ci.yaml", store);
+  const ReportRow& one = row(third, "fv.converged");
+  EXPECT_TRUE(contains(one.ours, "1 of 3 (33%)")) << one.ours;
+  EXPECT_TRUE(contains(one.ours, "three: 1/1")) << one.ours;
 
   const std::string md = report_markdown(r);
   EXPECT_TRUE(contains(md, "| quantity | paper | ours | verdict | compute |")) << md;
