@@ -18,6 +18,10 @@
 // `quality` says why not (stuck, max_time, accelerating, decelerating,
 // unresolved). V over the last quarter of the production part (`V_tail`)
 // is stored beside V so a slow drift the Geweke test misses can be seen.
+// The error against run length (`error_curve/`): the stop rule's reading of
+// V, se(V)/V and the Geweke z on the prefixes of the run of length 500 t0,
+// 500 sqrt(2) t0, ... and the whole run (analysis::error_against_length), so
+// the precision each point bought with its time can be read off.
 // Mean lift on each outer intruder with its error, positive = attraction
 // toward the other intruder(s) (upper: -F_y, lower: +F_y); an intruder on
 // the axis (one intruder, or the middle one of three) has no lift and its
@@ -36,7 +40,7 @@ namespace {
 class SteadyStage final : public Stage {
  public:
   std::string name() const override { return "steady"; }
-  int version() const override { return 2; }
+  int version() const override { return 3; }
   std::string description() const override {
     return "steady speed V with error, state (stuck/creeping/moving), lift";
   }
@@ -109,6 +113,26 @@ class SteadyStage final : public Stage {
 
     StageResult out;
     auto& d = out.data;
+    {
+      analysis::StopOptions so;
+      so.steady = opt;
+      const auto curve = analysis::error_against_length(lead, sample_dt, 500.0, so);
+      std::vector<double> len, vel, rel, z;
+      std::vector<std::int64_t> ok;
+      for (const auto& e : curve) {
+        len.push_back(e.length);
+        vel.push_back(e.velocity);
+        rel.push_back(e.relative_error);
+        z.push_back(e.geweke_z);
+        ok.push_back(e.reliable ? 1 : 0);
+      }
+      d.put("error_curve/length", len, "sqrt(m/k_n)", "run length of the prefix");
+      d.put("error_curve/V", vel, "d/sqrt(m/k_n)", "steady V of the prefix (NaN: too short)");
+      d.put("error_curve/rel_error", rel, "1", "se(V)/V of the prefix, as the stop rule reads it");
+      d.put("error_curve/geweke_z", z, "1", "Geweke stationarity z of the prefix");
+      d.put_int("error_curve/reliable", ok, "1",
+                "1 where the error's autocorrelation window converged");
+    }
     d.put_scalar("V", est.mean.mean, "d/sqrt(m/k_n)", "steady speed of the intruders");
     d.put_scalar("V_error", est.mean.std_error, "d/sqrt(m/k_n)",
                  "standard error of V (integrated autocorrelation time)");

@@ -209,6 +209,37 @@ StopDecision check_stop(std::span<const double> x, double dt, const StopOptions&
   return out;
 }
 
+// ------------------------------------------------------- error against run length
+
+std::vector<ErrorAtLength> error_against_length(std::span<const double> x, double dt,
+                                                double first_length, const StopOptions& options) {
+  if (!(dt > 0.0) || !(first_length > 0.0))
+    throw std::invalid_argument("error_against_length: dt and first_length must be > 0");
+  std::vector<ErrorAtLength> out;
+  if (x.size() < 2) return out;
+  const double total = static_cast<double>(x.size() - 1) * dt;
+  std::vector<std::size_t> lengths;
+  for (double L = first_length; L < total; L *= std::sqrt(2.0))
+    lengths.push_back(static_cast<std::size_t>(std::llround(L / dt)) + 1);
+  lengths.push_back(x.size());
+  StopOptions opt = options;
+  opt.stuck_window = 0.0;  // the reading of V, not the stuck test
+  for (std::size_t n : lengths) {
+    if (n < 2 ||
+        (!out.empty() && n <= static_cast<std::size_t>(std::llround(out.back().length / dt)) + 1))
+      continue;
+    const StopDecision d = check_stop(x.first(n), dt, opt);
+    ErrorAtLength e;
+    e.length = d.elapsed;
+    e.velocity = d.evaluated ? d.velocity.mean.mean : kNaN;
+    e.relative_error = d.evaluated ? d.relative_error : kNaN;
+    e.geweke_z = d.evaluated ? d.velocity.stationarity.z : kNaN;
+    e.reliable = d.evaluated && d.velocity.mean.reliable;
+    out.push_back(e);
+  }
+  return out;
+}
+
 // ------------------------------------------------------- lift
 
 MeanEstimate mean_lift(std::span<const double> fy, IntruderSide side, const MeanOptions& options) {

@@ -145,6 +145,24 @@ struct StopDecision {
 // estimate is reliable, se(V)/V <= target and (if required) Geweke passes.
 StopDecision check_stop(std::span<const double> x, double dt, const StopOptions& options = {});
 
+// ------------------------------------------------------- error against run length
+
+// The stop rule's reading of one prefix of a run.
+struct ErrorAtLength {
+  double length = 0.0;          // (n - 1) dt of the prefix [time]
+  double velocity = 0.0;        // steady V of the prefix (NaN if not evaluated)
+  double relative_error = 0.0;  // its se(V)/V (NaN if not evaluated)
+  double geweke_z = 0.0;        // stationarity z of the prefix (NaN if not evaluated)
+  bool reliable = false;        // the error estimate's window converged
+};
+
+// check_stop on the prefixes of x of run length first_length, first_length
+// sqrt(2), first_length 2, ... and on the whole series: what the precision of
+// V was after each length (how much a longer run bought). [time] first_length.
+std::vector<ErrorAtLength> error_against_length(std::span<const double> x, double dt,
+                                                double first_length,
+                                                const StopOptions& options = {});
+
 // ------------------------------------------------------- lift
 
 // The intruders sit at y = +Delta/2 (Upper) and y = -Delta/2 (Lower).

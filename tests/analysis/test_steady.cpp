@@ -25,7 +25,9 @@ std::vector<double> integrate(const std::vector<double>& v, double dt) {
   return x;
 }
 
-double binomial_tol(double p, int n) { return 3.0 * std::sqrt(p * (1.0 - p) / n); }
+double binomial_tol(double p, int n) {
+  return 3.0 * std::sqrt(p * (1.0 - p) / n);
+}
 
 }  // namespace
 
@@ -131,7 +133,8 @@ TEST(Classifier, DeceleratingTraceIsCreeping) {
   int creeping = 0;
   for (int s = 0; s < seeds; ++s) {
     auto v = ar1(rng, 2000, 0.9, 0.01);
-    for (std::size_t i = 0; i < v.size(); ++i) v[i] += 0.05 * std::exp(-static_cast<double>(i) / 1000.0);
+    for (std::size_t i = 0; i < v.size(); ++i)
+      v[i] += 0.05 * std::exp(-static_cast<double>(i) / 1000.0);
     const auto c = ga::classify_drag(integrate(v, 1.0), 1.0);
     creeping += c.state == ga::DragState::Creeping ? 1 : 0;
   }
@@ -183,7 +186,8 @@ TEST(StopRule, StopsWhenTargetErrorReached) {
   int within = 0;
   for (int s = 0; s < seeds; ++s) {
     auto v = ar1(rng, 20000, 0.9, 0.3 * mu);
-    for (std::size_t i = 0; i < v.size(); ++i) v[i] += mu * (1.0 - std::exp(-static_cast<double>(i) / 50.0));
+    for (std::size_t i = 0; i < v.size(); ++i)
+      v[i] += mu * (1.0 - std::exp(-static_cast<double>(i) / 50.0));
     const auto x = integrate(v, 1.0);
     std::size_t stop = 0;
     for (std::size_t n = 201; n <= x.size(); n += 200) {
@@ -204,8 +208,9 @@ TEST(StopRule, StopsWhenTargetErrorReached) {
   }
   std::nth_element(stops.begin(), stops.begin() + seeds / 2, stops.end());
   const double median = stops[seeds / 2];
-  std::printf("[stat] stop rule: median stop %.0f samples (expected ~4400), V within 1.96 se %d/%d\n",
-              median, within, seeds);
+  std::printf(
+      "[stat] stop rule: median stop %.0f samples (expected ~4400), V within 1.96 se %d/%d\n",
+      median, within, seeds);
   EXPECT_GT(median, 3900.0);
   EXPECT_LT(median, 5400.0);
   // Optional stopping costs a little coverage: accept >= 88%.
@@ -310,4 +315,53 @@ TEST(Lift, MismatchedLengthsThrow) {
   const std::vector<double> a(10, 0.0);
   const std::vector<double> b(11, 0.0);
   EXPECT_THROW(ga::mean_lift_pair(a, b), std::invalid_argument);
+}
+
+// ----------------------------------------------------------- error against run length
+
+// A steady V with AR(1) noise (phi 0.9, tau_int = 9.5 samples, sigma 0.3 mu):
+// se(V)/V = sqrt(2 tau_int) sigma / (mu sqrt(N)), so the curve falls like
+// 1/sqrt(length): 0.5 per factor 4 in length, and 0.0042 at N = 1e5.
+TEST(ErrorCurve, FallsLikeOneOverTheRootOfTheLength) {
+  std::mt19937_64 rng(311);
+  const double mu = 0.05;
+  auto v = ar1(rng, 100000, 0.9, 0.3 * mu);
+  for (double& x : v) x += mu;
+  const auto x = integrate(v, 1.0);
+  const auto curve = ga::error_against_length(x, 1.0, 500.0);
+  ASSERT_GE(curve.size(), 14u);
+  EXPECT_NEAR(curve.back().length, 100000.0, 1.0);
+  // sigma of AR(1) with innovation 0.3 mu: ar1's sigma is the marginal one.
+  const double expected = std::sqrt(2.0 * 9.5) * 0.3 / std::sqrt(1e5);
+  EXPECT_NEAR(curve.back().relative_error, expected, 0.25 * expected);
+  // Lengths grow by sqrt(2): four steps are a factor 4, the error halves.
+  for (std::size_t i = 4; i + 5 < curve.size(); i += 4) {  // the last entry is the whole run
+    const double ratio = curve[i + 4].relative_error / curve[i].relative_error;
+    EXPECT_GT(ratio, 0.3) << "from " << curve[i].length;
+    EXPECT_LT(ratio, 0.75) << "from " << curve[i].length;
+    EXPECT_NEAR(curve[i + 4].length / curve[i].length, 4.0, 0.01);
+  }
+  for (const auto& e : curve) EXPECT_NEAR(e.velocity, mu, 10 * e.relative_error * mu + 1e-3);
+}
+
+// A speed that keeps rising (by half over 2e4 samples) never passes as
+// steady once the rise over the window is well above the noise of its mean
+// (from 4000 samples on: ~10% against se ~1%). Over the first 1000 samples
+// the same ramp rises by 2.5%, which a window that short can pass as steady:
+// that is why drag.min_time exists (docs/steady-state.md, Long runs).
+TEST(StopRule, ARampNeverCountsAsSteady) {
+  std::mt19937_64 rng(312);
+  for (int s = 0; s < 5; ++s) {
+    const double mu = 0.05;
+    auto v = ar1(rng, 20000, 0.9, 0.05 * mu);
+    for (std::size_t i = 0; i < v.size(); ++i)
+      v[i] += mu * (0.5 + 0.5 * static_cast<double>(i) / static_cast<double>(v.size()));
+    const auto x = integrate(v, 1.0);
+    for (std::size_t n = 4001; n <= x.size(); n += 500) {
+      const auto d = ga::check_stop(std::span<const double>(x).first(n), 1.0);
+      ASSERT_NE(d.verdict, ga::StopVerdict::Converged)
+          << "seed " << s << " at " << n << " z " << d.velocity.stationarity.z << " start "
+          << d.velocity.truncation.start;
+    }
+  }
 }
