@@ -199,10 +199,10 @@ PlotFrame draw_fv(Canvas& canvas, const Rect& area, const FvData& data,
     return log_axes ? force * std::pow(1.012, shift) : force + shift * 0.007 * (x_hi - x_lo);
   };
 
-  bool any_stuck = false;
+  bool any_stuck = false, any_unsteady = false;
   for (std::size_t s = 0; s < data.series.size(); ++s) {
     const Marker& m = data.series[s].marker;
-    std::vector<double> fx, vy, lo, hi, sx, sy;
+    std::vector<double> fx, vy, lo, hi, sx, sy, ux, uy;
     for (const auto& pt : data.points) {
       if (pt.series != int(s)) continue;
       if (pt.state == 0 || (log_axes && !(pt.v > 0))) {
@@ -213,6 +213,11 @@ PlotFrame draw_fv(Canvas& canvas, const Rect& area, const FvData& data,
       }
       fx.push_back(pt.force);
       vy.push_back(pt.v);
+      if (!pt.steady) {  // moving without a steady V: a dot in the marker
+        ux.push_back(pt.force);
+        uy.push_back(pt.v);
+        any_unsteady = true;
+      }
       double l = pt.v - pt.v_error, h = pt.v + pt.v_error;
       if (log_axes && !(l > y_lo)) l = y_lo;
       lo.push_back(l);
@@ -223,6 +228,11 @@ PlotFrame draw_fv(Canvas& canvas, const Rect& area, const FvData& data,
     eb.cap = 0.0;
     p.error_bars(fx, lo, hi, eb);
     p.markers(fx, vy, m);
+    Marker dot = m;
+    dot.shape = MarkerShape::circle;
+    dot.filled = true;
+    dot.size = 0.4 * m.size;
+    p.markers(ux, uy, dot);
     Marker filled = m;
     filled.filled = true;
     if (log_axes) filled.shape = MarkerShape::triangle_down;
@@ -238,6 +248,13 @@ PlotFrame draw_fv(Canvas& canvas, const Rect& area, const FvData& data,
     m.filled = true;
     if (log_axes) m.shape = MarkerShape::triangle_down;
     legend.push_back({log_axes ? "stuck (V^* = 0)" : "stuck, drawn at V^* = 0", m, std::nullopt});
+  }
+  if (any_unsteady) {
+    Marker m;
+    m.color = colors::gray;
+    m.filled = true;
+    m.size = 1.8;
+    legend.push_back({"dot: no steady V (still rising, or the run hit its time limit)", m, std::nullopt});
   }
   if (curve && !curve->F.empty())
     legend.push_back({curve->label, std::nullopt, Stroke(colors::black, 0.8)});
