@@ -40,7 +40,7 @@ namespace {
 class DragStage final : public Stage {
  public:
   std::string name() const override { return "drag"; }
-  int version() const override { return 1; }
+  int version() const override { return 2; }
   std::string description() const override {
     return "intruders dragged at F_drag: x(t), V(t), resistance and lift per intruder";
   }

@@ -1,7 +1,9 @@
 // Stage `steady`: the steady state of one drag run (analysis/steady.h).
 //
 // Transient removal by MSER-5 (White 1997; or Chodera 2016's rule, key
-// steady.truncation) on the interval velocities of the intruder group,
+// steady.truncation) on the interval velocities of the intruder group, moved
+// on by 10% of the run at a time while Geweke fails (Heidelberger & Welch
+// 1983; at most half the run: a slow rise of a few per cent that MSER keeps),
 // V = mean of the production part with its error from the integrated
 // autocorrelation time (Sokal's window), the Geweke stationarity z, and the
 // state:
@@ -40,7 +42,7 @@ namespace {
 class SteadyStage final : public Stage {
  public:
   std::string name() const override { return "steady"; }
-  int version() const override { return 3; }
+  int version() const override { return 4; }
   std::string description() const override {
     return "steady speed V with error, state (stuck/creeping/moving), lift";
   }
@@ -142,6 +144,12 @@ class SteadyStage final : public Stage {
                  "integrated autocorrelation time of the interval velocity");
     d.put_scalar("transient", static_cast<double>(start) * sample_dt, "sqrt(m/k_n)",
                  "time cut as transient");
+    d.put_scalar("transient_method_cut",
+                 static_cast<double>(est.truncation.transient_start) * sample_dt, "sqrt(m/k_n)",
+                 "the truncation method's own cut, before the stationarity steps (10% of the run "
+                 "each, until Geweke passes, at most half the run)");
+    d.put_scalar_int("stationarity_steps", est.truncation.stationarity_steps, "1",
+                     "steps the cut moved on for stationarity");
     d.put_scalar("production", static_cast<double>(n - 1 - start) * sample_dt, "sqrt(m/k_n)",
                  "time analysed after the transient");
     d.put_scalar("geweke_z", est.stationarity.z, "1",

@@ -83,10 +83,18 @@ Truncation detect_transient(std::span<const double> x, const TruncationOptions& 
 SteadyEstimate estimate_steady(std::span<const double> x, const SteadyOptions& options) {
   SteadyEstimate out;
   out.truncation = detect_transient(x, options.truncation);
+  out.truncation.transient_start = out.truncation.start;
+  out.stationarity = geweke(x.subspan(out.truncation.start), options.stationarity);
+  const auto step = static_cast<std::size_t>(options.stationarity_step * static_cast<double>(x.size()));
+  const auto last = static_cast<std::size_t>(options.truncation.max_fraction * static_cast<double>(x.size()));
+  while (!out.stationarity.pass && step > 0 && out.truncation.start + step <= last) {
+    out.truncation.start += step;
+    ++out.truncation.stationarity_steps;
+    out.stationarity = geweke(x.subspan(out.truncation.start), options.stationarity);
+  }
   const auto production = x.subspan(out.truncation.start);
   out.production_samples = production.size();
   out.mean = estimate_mean(production, options.mean);
-  out.stationarity = geweke(production, options.stationarity);
   return out;
 }
 

@@ -38,6 +38,8 @@ struct Truncation {
   std::size_t start = 0;  // first sample of the production part
   TruncationMethod method = TruncationMethod::MSER5;
   double criterion = 0.0;  // MSER statistic at the optimum, or max N_eff
+  std::size_t transient_start = 0;  // the method's own cut, before the stationarity steps
+  int stationarity_steps = 0;       // steps of SteadyOptions::stationarity_step taken
 };
 
 // MSER-b: batch the series into means Z_j of b samples and choose
@@ -55,10 +57,18 @@ Truncation detect_transient(std::span<const double> x, const TruncationOptions& 
 
 // ------------------------------------------------------- steady mean
 
+// Stationarity-guided cut (Heidelberger & Welch 1983, as R's coda does it):
+// MSER-5 and Chodera's rule minimise a variance and keep a slow rise of a
+// few per cent in the production part, which Geweke then rejects for the
+// whole run (docs/steady-state.md, Long runs). So when Geweke fails after
+// the transient cut, the cut is moved on by stationarity_step of the series
+// at a time, up to truncation.max_fraction, until the rest passes; 0 turns
+// it off.
 struct SteadyOptions {
   TruncationOptions truncation{};
   MeanOptions mean{};
   GewekeOptions stationarity{};
+  double stationarity_step = 0.1;
 };
 
 struct SteadyEstimate {

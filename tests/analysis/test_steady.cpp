@@ -345,10 +345,10 @@ TEST(ErrorCurve, FallsLikeOneOverTheRootOfTheLength) {
 }
 
 // A speed that keeps rising (by half over 2e4 samples) never passes as
-// steady once the rise over the window is well above the noise of its mean
-// (from 4000 samples on: ~10% against se ~1%). Over the first 1000 samples
-// the same ramp rises by 2.5%, which a window that short can pass as steady:
-// that is why drag.min_time exists (docs/steady-state.md, Long runs).
+// steady once the rise over the half of the window the stationarity cut may
+// keep is well above the noise of its mean (from 8000 samples on: 10%
+// against se ~1%). Over shorter windows the same ramp can pass: that is why
+// drag.min_time exists (docs/steady-state.md, Long runs).
 TEST(StopRule, ARampNeverCountsAsSteady) {
   std::mt19937_64 rng(312);
   for (int s = 0; s < 5; ++s) {
@@ -357,7 +357,7 @@ TEST(StopRule, ARampNeverCountsAsSteady) {
     for (std::size_t i = 0; i < v.size(); ++i)
       v[i] += mu * (0.5 + 0.5 * static_cast<double>(i) / static_cast<double>(v.size()));
     const auto x = integrate(v, 1.0);
-    for (std::size_t n = 4001; n <= x.size(); n += 500) {
+    for (std::size_t n = 8001; n <= x.size(); n += 500) {
       const auto d = ga::check_stop(std::span<const double>(x).first(n), 1.0);
       ASSERT_NE(d.verdict, ga::StopVerdict::Converged)
           << "seed " << s << " at " << n << " z " << d.velocity.stationarity.z << " start "
