@@ -118,6 +118,11 @@ experiments:
     fixed:
       scene:
         N_intruder: 3
+      # Three intruders relax for 2.5-3.5e4 t0 (docs/steady-state.md, Long runs):
+      # at 5e4 t0 the three fastest points still failed the stationarity test.
+      # A run that ended on 5e4 t0 is continued, not restarted.
+      drag:
+        max_time: 80000.0
     grid:
       drag.force: [0.02, 0.0225, 0.025, 0.03, 0.035, 0.04, 0.045, 0.05]
   stress_fields:
