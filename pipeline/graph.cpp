@@ -11,6 +11,26 @@ Manifest make_manifest(const Stage& stage, const io::Config& config,
   m.version = stage.version();
   for (const auto& k : stage.keys()) m.params[k] = config.value(k);
   for (const auto& [name, t] : inputs) m.upstream[name] = t->key;
+  // A search's probes are found while it runs, so their keys cannot enter
+  // its manifest; the versions of the probe stage and of everything upstream
+  // of it do, so that a change to how a probe is computed reruns the search.
+  if (const auto* search = dynamic_cast<const SearchStage*>(&stage)) {
+    std::set<std::string> versions;
+    std::vector<std::string> todo = {search->probe_stage()};
+    std::set<std::string> seen;
+    while (!todo.empty()) {
+      const std::string name = todo.back();
+      todo.pop_back();
+      if (!seen.insert(name).second) continue;
+      const Stage* s = find_stage(name);
+      if (!s) continue;
+      versions.insert(name + ":" + std::to_string(s->version()));
+      for (const auto& up : s->upstream()) todo.push_back(up);
+    }
+    std::string joined;
+    for (const auto& v : versions) joined += (joined.empty() ? "" : ",") + v;
+    m.upstream["probe_stage_versions"] = joined;
+  }
   return m;
 }
 
