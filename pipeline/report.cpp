@@ -147,6 +147,7 @@ struct SteadyPoint {
   double v = 0, v_error = 0;  // V as drawn: 0 +- 0 for a stuck run
   bool stuck = false;
   bool steady = false;  // the steady stage's quality: converged and stationary
+  double duration = 0;  // run length, t0
   std::vector<double> lift, lift_error;
 };
 
@@ -629,6 +630,7 @@ class ReportBuilder {
       p.force = a->scalar("F_drag");
       p.stuck = a->has_attribute("state") && a->attribute("state") == "stuck";
       p.steady = a->has_attribute("quality") && a->attribute("quality") == "steady";
+      p.duration = a->has("duration") ? a->scalar("duration") : 0.0;
       p.v = p.stuck ? 0.0 : a->scalar("V");
       p.v_error = p.stuck ? 0.0 : a->scalar("V_error");
       if (a->has("lift")) p.lift = a->f64("lift");
@@ -688,13 +690,18 @@ class ReportBuilder {
       std::vector<std::string> parts;
       std::vector<const Series*> used;
       std::size_t moving = 0, steady = 0;
+      std::vector<double> rel, len;  // se/V and run length of the steady points
       const auto series = group(all);
       for (const auto& [key, s] : series) {
         std::size_t m = 0, k = 0;
         for (const auto& [f, p] : s) {
           if (p.stuck) continue;
           ++m;
-          if (p.steady) ++k;
+          if (p.steady) {
+            ++k;
+            if (p.v > 0) rel.push_back(p.v_error / p.v);
+            len.push_back(p.duration);
+          }
         }
         const int ni = std::get<0>(key);
         const std::string name = ni == 1   ? "one"
@@ -713,6 +720,13 @@ class ReportBuilder {
         const double share = static_cast<double>(steady) / static_cast<double>(moving);
         r.ours = std::to_string(steady) + " of " + std::to_string(moving) + " (" +
                  fixed(100.0 * share, 0) + "%): " + join(parts, "; ");
+        if (!rel.empty() && !len.empty()) {
+          std::sort(rel.begin(), rel.end());
+          std::sort(len.begin(), len.end());
+          r.ours += "; steady points: se/V median " + sig(100.0 * rel[rel.size() / 2], 2) + "% (" +
+                    sig(100.0 * rel.front(), 2) + "–" + sig(100.0 * rel.back(), 2) + "%), after " +
+                    fixed(len.front(), 0) + "–" + fixed(len.back(), 0) + " t0";
+        }
         r.ours_value = share;
         r.verdict = share >= 0.9 ? "agrees (at least 90% steady)"
                                  : "differs: " + std::to_string(moving - steady) +
