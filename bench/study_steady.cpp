@@ -86,13 +86,16 @@ StateObservables observe(const io::ArtifactData& a, double V) {
   const int bins = std::max(1, static_cast<int>(std::ceil(yhi - ylo)));
   std::vector<double> sum(bins, 0.0), cnt(bins, 0.0);
   double spin = 0.0, mobile = 0.0;
-  const bool has_omega = a.has("final_state/omega") && !a.f64("final_state/omega").empty();
+  static const std::vector<double> no_spin;
+  const std::vector<double>& omega =
+      a.has("final_state/omega") ? a.f64("final_state/omega") : no_spin;
+  const bool has_omega = omega.size() == n;
   for (std::size_t i = 0; i < n; ++i)
     if (kind[i] == 0) {
       const int b = std::min(bins - 1, static_cast<int>((y[i] - ylo)));
       sum[b] += vx[i];
       cnt[b] += 1.0;
-      if (has_omega) spin += std::fabs(a.f64("final_state/omega")[i]);
+      if (has_omega) spin += std::fabs(omega[i]);
       mobile += 1.0;
     }
   for (int b = 0; b < bins; ++b)
@@ -308,6 +311,11 @@ int main(int argc, char** argv) {
   }
   windows.write(out / "steady_windows.csv");
   runs.write(out / "steady_runs.csv");
+  if (curves.empty()) {
+    std::printf("no long drag run of %s in %s: nothing to plot\n", config_path.c_str(),
+                cache.c_str());
+    return 1;
+  }
   // V(t)/plateau against t, linear axes.
   {
     using namespace render;

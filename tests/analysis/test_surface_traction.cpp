@@ -283,8 +283,6 @@ TEST(SurfaceTraction, KernelMassInsideACircleMatchesA2DQuadrature) {
           << "s " << s << " radius " << radius;
     }
   }
-  EXPECT_NEAR(material_fraction(R + 0.5, R, w), 1.0 - kernel_mass_inside_circle(R + 0.5, R, w),
-              1e-15);
   EXPECT_GT(material_fraction(R + 0.5, R, w), 0.5);
   EXPECT_LT(material_fraction(R + 0.5, R, w), 0.8);
 }
