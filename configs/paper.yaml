@@ -48,8 +48,12 @@ drag:
   target_rel_error: 0.02
 steady:
   truncation: mser5
-  stuck_displacement: 1.0   # d
-  stuck_window: 500.0       # stuck = less than 1 d in 500 t0, i.e. V < 2e-3 d/t0
+  # Stuck = at rest: less than 0.01 d in 500 t0 (V < 2e-5 d/t0). A pair that
+  # arrests stops dead (its displacement over the window is 0 to the last
+  # digit); one creeping faster than this keeps running until it arrests, moves
+  # on, or reaches max_time (docs/steady-state.md, "Stuck or creeping").
+  stuck_displacement: 0.01  # d
+  stuck_window: 500.0       # t0
 yield:
   initial_guess: 900.0      # F_Y / (mu_b m g)
   relative_width: 0.05
@@ -89,16 +93,16 @@ experiments:
     fixed:
       scene:
         Delta: 15.0
-      # A probe only has to be stuck or moving, not steady: near F_Y the pair
-      # arrests up to ~3000 t0 after the start (F = 0.018, Delta = 15d), while
-      # F = 0.021 moves at a stationary 0.0065 d/t0 from 2000 to 8000 t0. No
-      # converged verdict before 4000 t0; a probe still creeping at 8000 t0
+      # A probe only has to be stuck or moving, not steady. Near F_Y the pair
+      # comes to rest up to ~7000 t0 after the start (F = 0.019: 3800 t0 at
+      # Delta = 15d, 6700 t0 at 20d), while F = 0.02 creeps at ~2e-3 d/t0 from
+      # 2000 to 8000 t0 and then speeds up to 5e-3. No converged verdict
+      # before 4000 t0; a probe neither at rest nor converged at 16000 t0
       # counts as moving and is listed in the yield artifact. Below mu_b = 0.2
-      # (yield.time_reference_mu_b) both times are stretched by 0.2/mu_b: at
-      # mu_b = 0.1 a probe arrested only after ~5800 t0.
+      # (yield.time_reference_mu_b) both times are stretched by 0.2/mu_b.
       drag:
         min_time: 4000.0
-        max_time: 8000.0
+        max_time: 16000.0
     grid:
       bottom.mu_b: [0.05, 0.1, 0.2, 0.3, 0.4, 0.5]
   yield_seeds:
@@ -109,7 +113,7 @@ experiments:
         Delta: 15.0
       drag:                # as fig4_yield, so seed 1 is its mu_b = 0.2 search
         min_time: 4000.0
-        max_time: 8000.0
+        max_time: 16000.0
     grid:
       pack.seed: [1, 2, 3, 4]
   figA1_three:

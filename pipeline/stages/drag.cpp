@@ -7,8 +7,11 @@
 // drag.check_interval: the run ends as soon as the steady V has a relative
 // error below drag.target_rel_error (MSER-5 truncation, Sokal tau_int error,
 // Geweke stationarity), or the intruders moved less than
-// steady.stuck_displacement over the last steady.stuck_window (stuck), or at
-// drag.max_time; never longer than the target needs. A converged verdict
+// steady.stuck_displacement over the last steady.stuck_window (stuck: at
+// rest, 0.01 d in 500 t0), or at drag.max_time; never longer than the target
+// needs. A slow creep is not stuck: just above F_Y the pair may creep at
+// 1e-3 d/t0 for thousands of t0 and then arrest or speed up again, and a
+// cruder rule (1 d in 500 t0) called such runs stuck. A converged verdict
 // counts only after drag.min_time, so that the compacted region in front of
 // the intruders has had time to build up (a run that starts from rest looks
 // stationary early on while it is still slowly decelerating). After the stop,

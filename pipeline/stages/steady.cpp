@@ -7,9 +7,10 @@
 // V = mean of the production part with its error from the integrated
 // autocorrelation time (Sokal's window), the Geweke stationarity z, and the
 // state:
-//   stuck    the run's stop rule found the intruders moved less than
-//            steady.stuck_displacement over the last steady.stuck_window, or
-//            the production window itself moved less than that;
+//   stuck    the run's stop rule found the intruders at rest: they moved
+//            less than steady.stuck_displacement (0.01 d) over the last
+//            steady.stuck_window (500 t0), or the production window itself
+//            moved less than that;
 //   creeping moving, but V is not resolved from zero or decelerating;
 //   moving   V resolved and stationary, or still accelerating (Geweke fails
 //            upwards; such a run is moving even when the trend keeps its

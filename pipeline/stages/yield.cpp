@@ -4,9 +4,11 @@
 // interrupted search resumes where it stopped.
 //
 // Definition: a probe "does not move" when its steady state is stuck, i.e.
-// the intruders travelled less than steady.stuck_displacement (1 d) over
-// steady.stuck_window (500 t0) -- the stop rule of the drag run -- or over the
-// whole production window; F_Y is the midpoint of the final bracket
+// the intruders came to rest: they travelled less than
+// steady.stuck_displacement (0.01 d) over steady.stuck_window (500 t0) -- the
+// stop rule of the drag run -- or over the whole production window. A probe
+// creeping slower than the old 1 d / 500 t0 rule could see is run on until it
+// arrests or its time is up, not guessed; F_Y is the midpoint of the final bracket
 // [largest stuck F, smallest moving F], whose width is at most
 // yield.relative_width of F_Y. A probe that ends on drag.max_time while
 // still creeping counts as moving; the artifact lists each probe's state and
@@ -58,8 +60,8 @@ class YieldStage final : public SearchStage {
   }
 
   // Near F_Y the pair decelerates on the time scale of the bottom friction,
-  // ~1/mu_b: the latest arrests came ~3300 t0 after the start at mu_b = 0.2
-  // and ~5800 t0 at mu_b = 0.1 (Delta = 15d). Below yield.time_reference_mu_b
+  // ~1/mu_b: the latest arrests came ~3800 t0 after the start at mu_b = 0.2
+  // (Delta = 15d; 6700 t0 at Delta = 20d). Below yield.time_reference_mu_b
   // the probes' drag.min_time and drag.max_time are stretched by
   // reference/mu_b so that the stuck/moving verdict has the same margin.
   static double time_scale(const StageContext& ctx) {

@@ -106,8 +106,8 @@ const char* to_string(DragState state);
 const char* to_string(StateReason reason);
 
 struct ClassifierOptions {
-  double stuck_displacement = 1.0;  // [length] net |x_end - x_start| below
-                                    // this over the window => Stuck
+  double stuck_displacement = 0.01;  // [length] net |x_end - x_start| below
+                                     // this over the window => Stuck (at rest)
   MeanOptions mean{};
   GewekeOptions stationarity{};
 };
@@ -133,7 +133,7 @@ const char* to_string(StopVerdict verdict);
 struct StopOptions {
   double target_relative_error = 0.02;       // on V
   double stuck_window = 500.0;               // [time] look-back window for Stuck
-  double stuck_displacement = 1.0;           // [length]
+  double stuck_displacement = 0.01;          // [length] (0.01 d in 500 t0: at rest)
   std::size_t min_production_samples = 200;  // velocity samples after truncation
   bool require_stationary = true;            // Converged also needs Geweke to pass
   SteadyOptions steady{};                    // applied to the velocity series
@@ -150,7 +150,11 @@ struct StopDecision {
 
 // Pure function of the positions so far; cost O(N tau_int). Stuck is tested
 // first: the run is Stuck once it is at least stuck_window long and moved
-// less than stuck_displacement over the last stuck_window. Converged: after
+// less than stuck_displacement over the last stuck_window. With the defaults
+// (0.01 d in 500 t0) Stuck means at rest: a pair that arrests under bottom
+// friction stops dead (0 displacement to the last digit), while a slow creep
+// (1 d in 500 t0 and less is common just above F_Y) keeps the run going until
+// it arrests, speeds up or reaches the caller's maximum. Converged: after
 // MSER-5 truncation at least min_production_samples remain, V > 0, the
 // estimate is reliable, se(V)/V <= target and (if required) Geweke passes.
 StopDecision check_stop(std::span<const double> x, double dt, const StopOptions& options = {});

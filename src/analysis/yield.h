@@ -8,9 +8,9 @@
 // driver (find_yield) and a multi-seed summary (summarize_yield) sit on top.
 //
 // Yield definition used by the pipeline (docs/steady-state.md): a probe
-// "moves" unless classify_drag() calls it Stuck, i.e. unless the intruders
-// travel less than `stuck_displacement` (one small diameter d) over the
-// analysed window after the transient. F_Y lies in the final bracket
+// "moves" unless the drag run's stop rule or classify_drag() calls it Stuck,
+// i.e. unless the intruders come to rest (less than `stuck_displacement`,
+// 0.01 d, over the stuck window or the analysed window). F_Y lies in the final bracket
 // (F_lo, F_hi]: F_lo is the largest force found stuck, F_hi the smallest
 // force found moving.
 #pragma once

@@ -107,10 +107,11 @@ io::Schema build() {
   // --- steady state and yield (Sec. 3.1)
   s.add(choice("steady.truncation", "mser5", {"mser5", "chodera"},
                "transient removal: MSER-5 (White 1997) or Chodera's rule (2016)"));
-  s.add(real("steady.stuck_displacement", 1.0, "d", positive(),
-             "intruders that travel less than this over stuck_window are stuck"));
+  s.add(real("steady.stuck_displacement", 0.01, "d", positive(),
+             "intruders that travel less than this over stuck_window are stuck (at rest: an "
+             "arrested pair moves exactly 0; a slower creep keeps the run going)"));
   s.add(real("steady.stuck_window", 500.0, "sqrt(m/k_n)", positive(),
-             "the window of the stuck test (with 1 d: stuck means V < 2e-3 d/t0 over it)"));
+             "the window of the stuck test (with 0.01 d: stuck means V < 2e-5 d/t0 over it)"));
   s.add(real("yield.initial_guess", 900.0, "1", positive(),
              "first probe of the yield search, in units of mu_b m g (paper: 9.2e2)"));
   s.add(real("yield.relative_width", 0.05, "1", open_open(0.0, 1.0),

@@ -95,12 +95,15 @@ TEST(Velocity, FromPositions) {
 // ----------------------------------------------------------- classifier
 
 TEST(Classifier, StuckTrace) {
-  // Jitter (0.2 d) plus a creep of 0.6 d over 2000 t0: net < 1 d => stuck.
+  // Jitter (0.2 d) plus a creep of 0.6 d over 2000 t0: net below a 1 d
+  // threshold => stuck.
   std::mt19937_64 rng(201);
+  ga::ClassifierOptions opt;
+  opt.stuck_displacement = 1.0;
   for (int s = 0; s < 200; ++s) {
     auto x = ar1(rng, 2001, 0.9, 0.05);
     for (std::size_t i = 0; i < x.size(); ++i) x[i] += 0.6 * static_cast<double>(i) / 2000.0;
-    const auto c = ga::classify_drag(x, 1.0);
+    const auto c = ga::classify_drag(x, 1.0, opt);
     ASSERT_EQ(c.state, ga::DragState::Stuck) << "seed " << s << " disp " << c.displacement;
     EXPECT_EQ(c.reason, ga::StateReason::NetDisplacementBelowThreshold);
   }
@@ -217,13 +220,24 @@ TEST(StopRule, StopsWhenTargetErrorReached) {
   EXPECT_GE(within, 88);
 }
 
+// The default classifier: an arrested pair (constant x) is stuck, a creep of
+// 0.6 d over 2000 t0 (3e-4 d/t0, which a 1 d threshold calls stuck) is not.
+TEST(Classifier, AtRestIsStuckASlowCreepIsNot) {
+  std::vector<double> rest(2001, 12.5), creep(2001);
+  for (std::size_t i = 0; i < creep.size(); ++i) creep[i] = 3e-4 * static_cast<double>(i);
+  EXPECT_EQ(ga::classify_drag(rest, 1.0).state, ga::DragState::Stuck);
+  EXPECT_NE(ga::classify_drag(creep, 1.0).state, ga::DragState::Stuck);
+}
+
 TEST(StopRule, StuckRunStopsAfterOneWindow) {
   std::mt19937_64 rng(302);
+  ga::StopOptions opt;
+  opt.stuck_displacement = 1.0;  // a jittering trace, no net motion
   for (int s = 0; s < 50; ++s) {
-    const auto x = ar1(rng, 5001, 0.9, 0.1);  // jitter, no net motion
+    const auto x = ar1(rng, 5001, 0.9, 0.1);
     std::size_t stop = 0;
     for (std::size_t n = 101; n <= x.size(); n += 100) {
-      const auto d = ga::check_stop(std::span<const double>(x).first(n), 1.0);
+      const auto d = ga::check_stop(std::span<const double>(x).first(n), 1.0, opt);
       if (d.verdict != ga::StopVerdict::Continue) {
         ASSERT_EQ(d.verdict, ga::StopVerdict::Stuck);
         stop = n;
@@ -237,8 +251,9 @@ TEST(StopRule, StuckRunStopsAfterOneWindow) {
 
 TEST(StopRule, ArrestedRunStopsStuck) {
   // Moves at 0.05 d/t0 (velocity noise sigma 0.05, too noisy to converge
-  // within 1000 t0) for 1000 t0, then stops. Noise-free, the last 500 t0 hold
-  // less than 1 d once elapsed >= 1480 (0.05 (1000 - (t - 500)) < 1).
+  // within 1000 t0) for 1000 t0, then stops dead. The last 500 t0 hold less
+  // than 0.01 d only once they hardly reach back into the motion: elapsed
+  // ~1500 t0.
   std::mt19937_64 rng(303);
   for (int s = 0; s < 20; ++s) {
     auto v = ar1(rng, 4000, 0.9, 0.05);
@@ -253,10 +268,24 @@ TEST(StopRule, ArrestedRunStopsStuck) {
       }
       ASSERT_EQ(d.verdict, ga::StopVerdict::Continue) << "n = " << n;
     }
-    // The noise moves the crossing by about sigma sqrt(2 tau_int T) ~ 0.3 d,
-    // i.e. ~ +-10 t0 here (at most 0.05 d/t0 * 30 t0 is allowed).
-    EXPECT_GE(stop, 1441u);
+    // Checks every 20 t0: the first with the window clear of the motion.
+    EXPECT_GE(stop, 1481u);
     EXPECT_LE(stop, 1521u);
+  }
+}
+
+// Creeps a 1 d / 500 t0 rule calls stuck, from 1e-3 down to 4e-5 d/t0 (the
+// band just above F_Y), keep the run going; 1e-5 d/t0 (0.005 d per window)
+// is below what the default rule resolves and stops it.
+TEST(StopRule, ACreepKeepsTheRunGoingUntilItIsAtRest) {
+  for (double v : {1e-3, 2e-4, 4e-5, 1e-5}) {
+    std::vector<double> x(3001);
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = v * static_cast<double>(i);
+    bool stuck = false;
+    for (std::size_t n = 101; n <= x.size() && !stuck; n += 100)
+      stuck = ga::check_stop(std::span<const double>(x).first(n), 1.0).verdict ==
+              ga::StopVerdict::Stuck;
+    EXPECT_EQ(stuck, v < 2e-5) << "V = " << v;
   }
 }
 

@@ -66,8 +66,8 @@ TEST(DragRun, AboveYieldThePairMoves) {
   }
 }
 
-// F = 0.01 is half of F_Y: the pair stops within a few d and the stop rule
-// ends the run stuck after stuck_window (500 t0) without motion.
+// F = 0.01 is half of F_Y: the pair stops dead within a few d and the stop
+// rule ends the run stuck after stuck_window (500 t0) at rest.
 TEST(DragRun, BelowYieldThePairIsStuck) {
   TempDir cache;
   io::Config cfg = ci_config().with({{"drag.force", 0.01}, {"drag.max_time", 1500.0}}, "test");
@@ -77,7 +77,7 @@ TEST(DragRun, BelowYieldThePairIsStuck) {
   EXPECT_EQ(steady->attribute("stop_reason"), "stuck");
   EXPECT_EQ(steady->attribute("quality"), "stuck");
   EXPECT_EQ(steady->i64("steady").at(0), 0);
-  EXPECT_LT(std::abs(steady->scalar("V_tail")), 2e-3);  // < 1 d per 500 t0
+  EXPECT_LT(std::abs(steady->scalar("V_tail")), 2e-5);  // < 0.01 d per 500 t0
   EXPECT_LT(steady->scalar("duration"), 1500.0);        // ended by the stop rule
 }
 
