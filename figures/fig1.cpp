@@ -24,7 +24,7 @@ const Color kEdge = Color::hex(0x2b2b2b);
 class Fig1Stage final : public FigureStage {
  public:
   std::string name() const override { return "fig1"; }
-  int version() const override { return 1; }
+  int version() const override { return 2; }
   std::string description() const override {
     return "Fig. 1: snapshot of the set-up (disks by size, walls, intruders, F_drag)";
   }
@@ -161,7 +161,7 @@ class Fig1Stage final : public FigureStage {
     for (std::size_t i = 0; i < x.size(); ++i)
       t.row({x[i], eq.f64("state/y")[i], eq.f64("state/radius")[i],
              double(eq.i64("state/kind")[i]), double(eq.i64("state/species")[i])});
-    out.png = png_bytes(canvas);
+    out.files = figure_files(canvas);
     out.summary = {{"particles", x.size()}};
     return out;
   }

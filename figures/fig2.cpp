@@ -26,7 +26,7 @@ const std::vector<std::string> kExperiments = {"fig2_delta", "fig2_phi", "fig2_s
 class Fig2Stage final : public FigureStage {
  public:
   std::string name() const override { return "fig2"; }
-  int version() const override { return 5; }
+  int version() const override { return 6; }
   std::string description() const override {
     return "Fig. 2: V* against F*_drag for several Delta and phi, Eq. (4) for one intruder";
   }
@@ -120,7 +120,7 @@ class Fig2Stage final : public FigureStage {
     PlotFrame frame =
         draw_fv(canvas, canvas.bounds().inset(3.0), data, curve, ctx.string("fig2.axes") == "log");
     frame.store(out.extra, "fv");
-    out.png = png_bytes(canvas);
+    out.files = figure_files(canvas);
     out.summary = {{"points", data.points.size()},
                    {"series", data.series.size()},
                    {"eq4_F_Y", F_Y},

@@ -26,7 +26,7 @@ double wrap(double x, double lx) { return x - lx * std::floor(x / lx + 0.5); }
 class Fig3Stage final : public FigureStage {
  public:
   std::string name() const override { return "fig3"; }
-  int version() const override { return 2; }
+  int version() const override { return 3; }
   std::string description() const override {
     return "Fig. 3: displacement fields over 50 t0 for two Delta (angle colour, width ~ length)";
   }
@@ -205,7 +205,7 @@ class Fig3Stage final : public FigureStage {
     const double bottom = layout(scratch, false);
     Canvas canvas(page.width_in, (bottom + 3.0) / 72.0, page.dpi);
     layout(canvas, true);
-    out.png = png_bytes(canvas);
+    out.files = figure_files(canvas);
     out.extra.put_scalar("force", ctx.real("fig3.force"), "k_n d", "F_drag of the runs");
     out.extra.put_scalar("u99", u99, "d", "99th percentile of |u| over both panels");
     out.extra.put_scalar("width_per_d", pt_per_d, "pt/d", "line width per unit displacement");

@@ -31,7 +31,7 @@ int status_code(const std::string& s) {
 class Fig4Stage final : public FigureStage {
  public:
   std::string name() const override { return "fig4"; }
-  int version() const override { return 1; }
+  int version() const override { return 2; }
   std::string description() const override {
     return "Fig. 4: yield force F_Y against mu_b with F_Y = 9.2e2 mu_b m g";
   }
@@ -165,7 +165,7 @@ class Fig4Stage final : public FigureStage {
     if (!dx.empty()) legend.push_back({"moving at every force (F_Y below)", down, std::nullopt});
     p.legend(legend, Corner::top_left);
     PlotFrame::of(p, canvas, false, false).store(out.extra, "fy");
-    out.png = png_bytes(canvas);
+    out.files = figure_files(canvas);
     out.summary = {{"points", rows.size()}, {"fit_slope", slope}};
     return out;
   }

@@ -39,7 +39,7 @@ class Fig5Stage final : public StressFigureStage {
  public:
   Fig5Stage() : StressFigureStage(kNeedFit | kNeedStress) {}
   std::string name() const override { return "fig5"; }
-  int version() const override { return 2; }
+  int version() const override { return 3; }
   std::string description() const override {
     return "Fig. 5: surface stresses of the upper intruder against vartheta with their order-8 "
            "Fourier series";
@@ -157,7 +157,7 @@ class Fig5Stage final : public StressFigureStage {
     const Rect n1 = canvas.text({fr.x0 + 4.0, fr.y0 + 4.0}, "marks: simulation", note);
     canvas.text({fr.x0 + 4.0, n1.y1 + 1.0}, "lines: Fourier series, n \\leq 8", note);
     PlotFrame::of(p, canvas, false, false).store(out.extra, "surface");
-    out.png = png_bytes(canvas);
+    out.files = figure_files(canvas);
     out.summary = {{"points", K}, {"sigma_unit", unit}};
     return out;
   }

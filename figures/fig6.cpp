@@ -45,7 +45,7 @@ class Fig6Stage final : public StressFigureStage {
  public:
   Fig6Stage() : StressFigureStage(kNeedFit | kNeedStress) {}
   std::string name() const override { return "fig6"; }
-  int version() const override { return 1; }
+  int version() const override { return 2; }
   std::string description() const override {
     return "Fig. 6: |x_i| of the fitted Airy coefficients, open positive, filled negative";
   }
@@ -159,7 +159,7 @@ class Fig6Stage final : public StressFigureStage {
     p.legend({{"x_i > 0", open, std::nullopt}, {"x_i < 0", filled, std::nullopt}},
              Corner::bottom_left);
     PlotFrame::of(p, canvas, false, true).store(out.extra, "spectrum");
-    out.png = png_bytes(canvas);
+    out.files = figure_files(canvas);
     out.summary = {{"E_star", X[0] / unit}, {"B1_star", X[20] / unit}};
     return out;
   }

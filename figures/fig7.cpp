@@ -28,7 +28,7 @@ class Fig7Stage final : public StressFigureStage {
  public:
   Fig7Stage() : StressFigureStage(kNeedFit | kNeedStress) {}
   std::string name() const override { return "fig7"; }
-  int version() const override { return 1; }
+  int version() const override { return 2; }
   std::string description() const override {
     return "Fig. 7: sigma_xx and sigma_xy of the simulation and of the fitted Airy function";
   }
@@ -86,7 +86,7 @@ class Fig7Stage final : public StressFigureStage {
          vmax_xy,
          "\\sigma^*_{xy}",
          "(b)"});
-    out.png = draw_field_figure(page, spec, out.extra);
+    out.files = draw_field_figure(page, spec, out.extra);
     out.summary = {{"vmax_xx", vmax_xx}, {"vmax_xy", vmax_xy}, {"sigma_unit", unit}};
     return out;
   }

@@ -24,7 +24,7 @@ class Fig8Stage final : public StressFigureStage {
  public:
   Fig8Stage() : StressFigureStage(kNeedFit | kNeedStress) {}
   std::string name() const override { return "fig8"; }
-  int version() const override { return 1; }
+  int version() const override { return 2; }
   std::string description() const override {
     return "Fig. 8: sigma_xy of the two-term Airy function (E = -F/(pi d), B1 = F/(pi d))";
   }
@@ -59,7 +59,7 @@ class Fig8Stage final : public StressFigureStage {
     spec.Delta = Delta;
     spec.D = D;
     spec.rows.push_back({{{two, levels, "", "xy_two_term"}}, vmax, "\\sigma^*_{xy}", ""});
-    out.png = draw_field_figure(page, spec, out.extra);
+    out.files = draw_field_figure(page, spec, out.extra);
     out.summary = {{"vmax_xy", vmax}, {"sigma_unit", unit}};
     return out;
   }

@@ -33,7 +33,7 @@ class Fig9Stage final : public StressFigureStage {
  public:
   Fig9Stage() : StressFigureStage(kNeedStress) {}
   std::string name() const override { return "fig9"; }
-  int version() const override { return 2; }
+  int version() const override { return 3; }
   std::string description() const override {
     return "Fig. 9: sigma_yy on the upper intruder's surface, outside against inside";
   }
@@ -178,7 +178,7 @@ class Fig9Stage final : public StressFigureStage {
     }
     p.draw_axes();
     PlotFrame::of(p, canvas, false, false).store(out.extra, "surface");
-    out.png = png_bytes(canvas);
+    out.files = figure_files(canvas);
     out.summary = {{"mean_outside", mean_out}, {"mean_inside", mean_in}};
     return out;
   }

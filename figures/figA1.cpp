@@ -27,7 +27,7 @@ double value_of(const std::map<std::string, io::Value>& o, const io::Config& c,
 class FigA1Stage final : public FigureStage {
  public:
   std::string name() const override { return "figA1"; }
-  int version() const override { return 5; }
+  int version() const override { return 6; }
   std::string description() const override {
     return "Fig. A.1: V* against F*_drag for two and three intruders";
   }
@@ -76,7 +76,7 @@ class FigA1Stage final : public FigureStage {
     Canvas canvas(page.width_in, ctx.real("figA1.height"), page.dpi);
     PlotFrame frame = draw_fv(canvas, canvas.bounds().inset(3.0), data, std::nullopt, false);
     frame.store(out.extra, "fv");
-    out.png = png_bytes(canvas);
+    out.files = figure_files(canvas);
     out.summary = {{"points", data.points.size()}, {"series", data.series.size()}};
     return out;
   }

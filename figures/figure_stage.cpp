@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "render/vector.h"
+
 namespace granudrag::figures {
 
 // ---------------------------------------------------------------- table
@@ -162,10 +164,12 @@ pipeline::StageResult FigureStage::run(const pipeline::StageContext& ctx) const 
   const std::string csv = f.table.csv();
   r.data.put_bytes("csv", std::vector<std::uint8_t>(csv.begin(), csv.end()),
                    "the table behind the figure as CSV");
-  render::Image img = render::decode_png(f.png);
+  render::Image img = render::decode_png(f.files.png);
   r.data.put_scalar_int("width_px", img.width, "px", "figure width");
   r.data.put_scalar_int("height_px", img.height, "px", "figure height");
-  r.data.put_bytes("png", std::move(f.png), "the figure (PNG)");
+  r.data.put_bytes("png", std::move(f.files.png), "the figure (PNG)");
+  r.data.put_bytes("pdf", std::move(f.files.pdf), "the figure as a vector page (PDF)");
+  r.data.put_bytes("svg", std::move(f.files.svg), "the figure as a vector page (SVG)");
   r.summary = std::move(f.summary);
   r.summary["rows"] = f.table.rows();
   r.summary["width_px"] = img.width;
@@ -174,7 +178,10 @@ pipeline::StageResult FigureStage::run(const pipeline::StageContext& ctx) const 
 }
 
 std::vector<pipeline::ExportFile> FigureStage::exports(const io::ArtifactData& data) const {
-  return {{name() + ".png", data.bytes("png")}, {name() + ".csv", data.bytes("csv")}};
+  return {{name() + ".png", data.bytes("png")},
+          {name() + ".pdf", data.bytes("pdf")},
+          {name() + ".svg", data.bytes("svg")},
+          {name() + ".csv", data.bytes("csv")}};
 }
 
 PageStyle page_style(const pipeline::StageContext& ctx) {
@@ -228,10 +235,18 @@ render::Vec2 PlotFrame::pixel(double x, double y) const {
           frame_px.y1 - t(y, y_lo, y_hi, log_y) * frame_px.height()};
 }
 
-std::vector<std::uint8_t> png_bytes(const render::Canvas& canvas) {
+FigureFiles figure_files(const render::Canvas& canvas) {
   render::Image img = canvas.render();
   img.dpi = canvas.dpi();
-  return render::encode_png(img);
+  FigureFiles f;
+  f.png = render::encode_png(img);
+  auto bytes = [&](render::VectorFormat format) {
+    const std::string b = render::vector_bytes(canvas.vector_list(), format);
+    return std::vector<std::uint8_t>(b.begin(), b.end());
+  };
+  f.pdf = bytes(render::VectorFormat::pdf);
+  f.svg = bytes(render::VectorFormat::svg);
+  return f;
 }
 
 std::pair<double, double> padded_range(const std::vector<double>& v, double pad) {

@@ -6,11 +6,13 @@
 // src/render and stores in its artifact
 //   table/<column>   one float dataset per column, with unit and description
 //                    (column order in the attribute `table_columns`)
-//   png              the figure (PNG bytes)
+//   png, pdf, svg    the figure (file bytes), drawn by the same canvas calls:
+//                    the PDF and SVG are vector pages (render/vector.h)
 //   csv              the table as CSV (header "name [unit]", shortest
 //                    round-trip decimals)
 // plus whatever extra datasets the figure adds (curves drawn from a formula).
-// exports() publishes <name>.png and <name>.csv into the run's output folder.
+// exports() publishes <name>.png, .pdf, .svg and .csv into the run's output
+// folder.
 //
 // Its keys are the shared style keys (figures.dpi, figures.width), the
 // figure's own style keys, and every key that shapes its input list or its
@@ -65,10 +67,15 @@ class Table {
 // Shortest decimal that parses back to the same double; "nan", "inf", "-inf".
 std::string number_text(double v);
 
+// The files of one drawn page.
+struct FigureFiles {
+  std::vector<std::uint8_t> png, pdf, svg;
+};
+
 // What a figure's make() returns.
 struct FigureOutput {
   Table table;
-  std::vector<std::uint8_t> png;
+  FigureFiles files;
   io::ArtifactData extra;  // further datasets (curves), stored beside the table
   nlohmann::json summary = nlohmann::json::object();
 };
@@ -151,7 +158,8 @@ struct PlotFrame {
 };
 
 // Canvas rendered to PNG bytes.
-std::vector<std::uint8_t> png_bytes(const render::Canvas& canvas);
+// The PNG (rendered by OSMesa, with the canvas's dpi) and the PDF and SVG of a page.
+FigureFiles figure_files(const render::Canvas& canvas);
 
 // Data range [lo, hi] of finite values padded by `pad` of the span on both
 // sides; {0, 1} when there are none.

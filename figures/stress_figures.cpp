@@ -15,7 +15,9 @@ namespace {
 const std::string kFitPrefix = "fit:";
 const std::string kStressPrefix = "stress:";
 
-bool starts_with(const std::string& s, const std::string& p) { return s.compare(0, p.size(), p) == 0; }
+bool starts_with(const std::string& s, const std::string& p) {
+  return s.compare(0, p.size(), p) == 0;
+}
 }  // namespace
 
 std::vector<pipeline::StageInput> stress_figure_inputs(const io::Config& config, int needs) {
@@ -256,8 +258,8 @@ int contour_key(Canvas& cv, const FieldFigureSpec& s, double x_min, double x_max
 
 }  // namespace
 
-std::vector<std::uint8_t> draw_field_figure(const PageStyle& page, const FieldFigureSpec& s,
-                                            io::ArtifactData& extra) {
+FigureFiles draw_field_figure(const PageStyle& page, const FieldFigureSpec& s,
+                              io::ArtifactData& extra) {
   const std::size_t rows = s.rows.size();
   std::size_t cols = 0;
   for (const auto& r : s.rows) cols = std::max(cols, r.maps.size());
@@ -279,7 +281,8 @@ std::vector<std::uint8_t> draw_field_figure(const PageStyle& page, const FieldFi
     bar_extent = std::max(bar_extent, b.x1 - bar.x0);
   }
   const double W = page.width_in * 72.0;
-  const double w = (W - 2 * kPad - left - double(cols - 1) * kHGap - kBarGap - bar_extent) / double(cols);
+  const double w =
+      (W - 2 * kPad - left - double(cols - 1) * kHGap - kBarGap - bar_extent) / double(cols);
   if (!(w > 20.0)) throw std::invalid_argument("draw_field_figure: the page is too narrow");
   const double h = w * s.half_y / s.half_x;  // true aspect ratio
   const double title = s.column_titles.empty() ? 0.0 : kTitle;
@@ -314,7 +317,8 @@ std::vector<std::uint8_t> draw_field_figure(const PageStyle& page, const FieldFi
       // Tags above the y tick labels, left of the frame.
       if (!m.tag.empty())
         canvas.text({kPad, y0 - 2.5}, m.tag, TextStyle(8.0, HAlign::left, VAlign::top));
-      if (!m.layout_name.empty()) PlotFrame::of(p, canvas, false, false).store(extra, m.layout_name);
+      if (!m.layout_name.empty())
+        PlotFrame::of(p, canvas, false, false).store(extra, m.layout_name);
       if (r == 0 && c < s.column_titles.size())
         canvas.text({x0 + 0.5 * w, kPad + title - 2.0}, s.column_titles[c],
                     TextStyle(8.0, HAlign::center, VAlign::bottom));
@@ -324,7 +328,7 @@ std::vector<std::uint8_t> draw_field_figure(const PageStyle& page, const FieldFi
              ColorMap::diverging(), -row.vmax, row.vmax, row.bar_label);
   }
   if (key_lines) contour_key(canvas, s, kPad + 2.0, W - kPad, maps_y1 + 2.0, true);
-  return png_bytes(canvas);
+  return figure_files(canvas);
 }
 
 }  // namespace granudrag::figures

@@ -116,7 +116,7 @@ struct FieldFigureSpec {
 // level_dash() styles, grey intruders, and under the maps one line per row
 // keying the contour styles. Stores each panel's frame as
 // layout/<layout_name> in `extra`; returns the PNG.
-std::vector<std::uint8_t> draw_field_figure(const PageStyle& page, const FieldFigureSpec& spec,
-                                            io::ArtifactData& extra);
+FigureFiles draw_field_figure(const PageStyle& page, const FieldFigureSpec& spec,
+                              io::ArtifactData& extra);
 
 }  // namespace granudrag::figures

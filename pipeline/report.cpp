@@ -147,6 +147,7 @@ struct SteadyPoint {
   double v = 0, v_error = 0;  // V as drawn: 0 +- 0 for a stuck run
   bool stuck = false;
   bool steady = false;  // the steady stage's quality: converged and stationary
+  std::string quality;  // that quality in words (steady, max_time, accelerating, ...)
   double duration = 0;  // run length, t0
   std::vector<double> lift, lift_error;
 };
@@ -629,7 +630,8 @@ class ReportBuilder {
       p.phi = t->config.real("scene.phi");
       p.force = a->scalar("F_drag");
       p.stuck = a->has_attribute("state") && a->attribute("state") == "stuck";
-      p.steady = a->has_attribute("quality") && a->attribute("quality") == "steady";
+      p.quality = a->has_attribute("quality") ? a->attribute("quality") : "";
+      p.steady = p.quality == "steady";
       p.duration = a->has("duration") ? a->scalar("duration") : 0.0;
       p.v = p.stuck ? 0.0 : a->scalar("V");
       p.v_error = p.stuck ? 0.0 : a->scalar("V_error");
@@ -687,13 +689,17 @@ class ReportBuilder {
       std::vector<SteadyPoint> all = two_points;
       for (const auto& p : steady_points(single_tasks, &single_cached)) all.push_back(p);
       for (const auto& p : three_points) all.push_back(p);
-      std::vector<std::string> parts;
+      std::vector<std::string> parts, unsteady;
       std::vector<const Series*> used;
       std::size_t moving = 0, steady = 0;
       std::vector<double> rel, len;  // se/V and run length of the steady points
       const auto series = group(all);
       for (const auto& [key, s] : series) {
         std::size_t m = 0, k = 0;
+        const int ni = std::get<0>(key);
+        const std::string name = ni == 1   ? "one"
+                                 : ni == 3 ? "three"
+                                           : "Δ = " + sig(std::get<1>(key)) + "d";
         for (const auto& [f, p] : s) {
           if (p.stuck) continue;
           ++m;
@@ -701,12 +707,13 @@ class ReportBuilder {
             ++k;
             if (p.v > 0) rel.push_back(p.v_error / p.v);
             len.push_back(p.duration);
+          } else {
+            unsteady.push_back(
+                name + (std::get<2>(key) != base_phi ? ", φ = " + sig(std::get<2>(key)) : "") +
+                ", F = " + sig(f) + " (" + p.quality + " after " + fixed(p.duration, 0) +
+                " t0, V = " + sig(p.v, 2) + " ± " + sig(p.v_error, 1) + ")");
           }
         }
-        const int ni = std::get<0>(key);
-        const std::string name = ni == 1   ? "one"
-                                 : ni == 3 ? "three"
-                                           : "Δ = " + sig(std::get<1>(key)) + "d";
         parts.push_back(name +
                         (std::get<2>(key) != base_phi ? ", φ = " + sig(std::get<2>(key)) : "") +
                         ": " + std::to_string(k) + "/" + std::to_string(m));
@@ -727,6 +734,7 @@ class ReportBuilder {
                     sig(100.0 * rel.front(), 2) + "–" + sig(100.0 * rel.back(), 2) + "%), after " +
                     fixed(len.front(), 0) + "–" + fixed(len.back(), 0) + " t0";
         }
+        if (!unsteady.empty()) r.ours += "; not steady: " + join(unsteady, ", ");
         r.ours_value = share;
         r.verdict = share >= 0.9 ? "agrees (at least 90% steady)"
                                  : "differs: " + std::to_string(moving - steady) +
@@ -765,8 +773,14 @@ class ReportBuilder {
                                                         : "not computed (fig2_delta has one Δ)";
       } else {
         r.ours = join(parts, "; ") + cached_count(delta_cached, delta_tasks.size());
-        r.verdict =
-            lo < hi ? "agrees (the brackets overlap)" : "differs: the brackets do not overlap";
+        // Brackets that touch (one Δ stuck where another moves, no force
+        // between) cannot tell "nearly unchanged" from a change: the grid is
+        // too coarse there, and one packing per Δ spreads F_Y by a few per cent.
+        r.verdict = lo < hi ? "agrees (the brackets overlap)"
+                    : lo == hi
+                        ? "consistent within the grid: the brackets touch at F = " + sig(lo, 4) +
+                              " (one packing per Δ)"
+                        : "differs: the brackets do not overlap";
         r.cost = compute_cost(tasks_of(used), store_);
       }
     }

@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libhdf5-dev libosmesa6-dev libpng-dev libgsl-dev
   libyaml-cpp-dev libgtest-dev libcli11-dev libssl-dev nlohmann-json3-dev
   libfreetype-dev fonts-dejavu-core libbenchmark-dev hdf5-tools
+  libcairo2-dev librsvg2-bin poppler-utils
 )
 
 missing=()

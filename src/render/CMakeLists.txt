@@ -1,4 +1,5 @@
-# Off-screen renderer: OSMesa (GL 4.5 core, llvmpipe), FreeType text, libpng.
+# Off-screen renderer: OSMesa (GL 4.5 core, llvmpipe), FreeType text, libpng;
+# PDF and SVG of the same pages through cairo.
 # Never link libGL here: beside libOSMesa it silently breaks every draw.
 add_library(granudrag_render STATIC
   canvas.cpp
@@ -9,6 +10,8 @@ add_library(granudrag_render STATIC
   plot.cpp
   stroke.cpp
   text.cpp
-  ticks.cpp)
+  ticks.cpp
+  vector.cpp)
 target_include_directories(granudrag_render PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(granudrag_render PUBLIC PkgConfig::OSMESA PNG::PNG Freetype::Freetype Threads::Threads)
+target_link_libraries(granudrag_render PUBLIC PkgConfig::OSMESA PNG::PNG Freetype::Freetype PkgConfig::CAIRO
+                      Threads::Threads)

@@ -6,16 +6,22 @@
 #include <stdexcept>
 
 #include "render/gl_context.h"
+#include "render/vector.h"
 
 namespace granudrag::render {
 
 std::vector<double> Stroke::dash_pattern() const {
   switch (dash) {
-    case Dash::solid: return {};
-    case Dash::dashed: return {5.0, 3.0};
-    case Dash::dotted: return {0.0, 3.0};              // round-capped dots
-    case Dash::dash_dot: return {4.0, 3.0, 0.0, 3.0};  // round caps
-    case Dash::custom: return pattern;
+    case Dash::solid:
+      return {};
+    case Dash::dashed:
+      return {5.0, 3.0};
+    case Dash::dotted:
+      return {0.0, 3.0};  // round-capped dots
+    case Dash::dash_dot:
+      return {4.0, 3.0, 0.0, 3.0};  // round caps
+    case Dash::custom:
+      return pattern;
   }
   return {};
 }
@@ -26,6 +32,10 @@ Canvas::Canvas(double width_in, double height_in, double dpi, Color background) 
   list_.width = int(std::lround(width_in * dpi));
   list_.height = int(std::lround(height_in * dpi));
   list_.background = background;
+  // The vector page is the raster page, so both show the same crop.
+  vector_.width = list_.width / px_per_pt();
+  vector_.height = list_.height / px_per_pt();
+  vector_.background = background;
 }
 
 void Canvas::push_clip(const Rect& r) {
@@ -37,11 +47,13 @@ void Canvas::push_clip(const Rect& r) {
     c = {std::max(c.x0, p.x0), std::max(c.y0, p.y0), std::min(c.x1, p.x1), std::min(c.y1, p.y1)};
   }
   clip_stack_.push_back(c);
+  vector_.ops.emplace_back(VectorList::PushClip{r});
 }
 
 void Canvas::pop_clip() {
   if (clip_stack_.empty()) throw std::logic_error("Canvas::pop_clip without push_clip");
   clip_stack_.pop_back();
+  vector_.ops.emplace_back(VectorList::PopClip{});
 }
 
 int Canvas::current_clip() {
@@ -65,9 +77,15 @@ void Canvas::begin(DrawList::Kind kind, int page) {
   }
   std::size_t first = 0;
   switch (kind) {
-    case DrawList::Kind::triangles: first = list_.tris.size(); break;
-    case DrawList::Kind::disks: first = list_.disks.size(); break;
-    case DrawList::Kind::glyphs: first = list_.glyphs.size(); break;
+    case DrawList::Kind::triangles:
+      first = list_.tris.size();
+      break;
+    case DrawList::Kind::disks:
+      first = list_.disks.size();
+      break;
+    case DrawList::Kind::glyphs:
+      first = list_.glyphs.size();
+      break;
   }
   list_.batches.push_back({kind, clip, page, first, 0});
 }
@@ -104,9 +122,10 @@ void Canvas::stroke_px(const std::vector<Vec2>& pts, bool closed, const Stroke& 
 }
 
 void Canvas::fill_rect(const Rect& r, Color fill) {
-  const Vec2 a = px({r.x0, r.y0}), b = px({r.x1, r.y0}), c = px({r.x1, r.y1}),
-             d = px({r.x0, r.y1});
+  const Vec2 a = px({r.x0, r.y0}), b = px({r.x1, r.y0}), c = px({r.x1, r.y1}), d = px({r.x0, r.y1});
   push_tris_px({a, b, c, a, c, d}, fill);
+  vector_.ops.emplace_back(
+      VectorList::Fill{{{r.x0, r.y0}, {r.x1, r.y0}, {r.x1, r.y1}, {r.x0, r.y1}}, fill});
 }
 
 void Canvas::stroke_rect(const Rect& r, const Stroke& s) {
@@ -121,6 +140,7 @@ void Canvas::polygon(std::span<const Vec2> pts, Color fill) {
   std::vector<Vec2> tris;
   detail::fill_polygon(p, tris);
   push_tris_px(tris, fill);
+  vector_.ops.emplace_back(VectorList::Fill{{pts.begin(), pts.end()}, fill});
 }
 
 void Canvas::polyline(std::span<const Vec2> pts, const Stroke& s, bool closed) {
@@ -128,6 +148,7 @@ void Canvas::polyline(std::span<const Vec2> pts, const Stroke& s, bool closed) {
   p.reserve(pts.size());
   for (const Vec2& q : pts) p.push_back(px(q));
   stroke_px(p, closed, s);
+  vector_.ops.emplace_back(VectorList::StrokePath{{pts.begin(), pts.end()}, closed, s});
 }
 
 void Canvas::line(Vec2 a, Vec2 b, const Stroke& s) {
@@ -146,6 +167,40 @@ void Canvas::triangles(std::span<const Vec2> pts, std::span<const Color> cols) {
     list_.tris.push_back({float(p.x), float(p.y), c.r, c.g, c.b, c.a});
   }
   list_.batches.back().count = list_.tris.size() - list_.batches.back().first;
+  vector_.ops.emplace_back(
+      VectorList::Shaded{{pts.begin(), pts.end()}, {cols.begin(), cols.end()}});
+}
+
+void Canvas::cells(std::span<const double> ex, std::span<const double> ey,
+                   std::span<const Color> cols) {
+  if (ex.size() < 2 || ey.size() < 2 || cols.size() != (ex.size() - 1) * (ey.size() - 1))
+    throw std::invalid_argument("Canvas::cells: need nx+1, ny+1 edges and nx*ny colours");
+  const std::size_t nx = ex.size() - 1, ny = ey.size() - 1;
+  std::vector<Vec2> tris;
+  for (std::size_t j = 0; j < ny; ++j) {
+    for (std::size_t i = 0; i < nx; ++i) {
+      const Color& c = cols[j * nx + i];
+      if (c.a <= 0.0f) continue;
+      const Vec2 a = px({ex[i], ey[j]}), b = px({ex[i + 1], ey[j]}),
+                 cc = px({ex[i + 1], ey[j + 1]}), d = px({ex[i], ey[j + 1]});
+      begin(DrawList::Kind::triangles);
+      for (const Vec2& p : {a, b, cc, a, cc, d})
+        list_.tris.push_back({float(p.x), float(p.y), c.r, c.g, c.b, c.a});
+      list_.batches.back().count = list_.tris.size() - list_.batches.back().first;
+    }
+  }
+  // The image: row 0 at the top of the page rectangle.
+  VectorList::Cells v;
+  v.nx = int(nx);
+  v.ny = int(ny);
+  const bool x_flip = ex.back() < ex.front(), y_flip = ey.back() < ey.front();
+  v.rect = {std::min(ex.front(), ex.back()), std::min(ey.front(), ey.back()),
+            std::max(ex.front(), ex.back()), std::max(ey.front(), ey.back())};
+  v.colors.resize(nx * ny);
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i)
+      v.colors[(y_flip ? ny - 1 - j : j) * nx + (x_flip ? nx - 1 - i : i)] = cols[j * nx + i];
+  vector_.ops.emplace_back(std::move(v));
 }
 
 void Canvas::disk(Vec2 c, double r, Color fill, Color outline, double outline_width) {
@@ -165,11 +220,18 @@ void Canvas::disks(std::span<const Disk> ds) {
     in.radius = float(d.radius * s);
     in.outline_width = float(std::max(0.0, d.outline_width) * s);
     const Color line = d.outline_width > 0.0 ? d.outline : d.fill;
-    in.fill[0] = d.fill.r; in.fill[1] = d.fill.g; in.fill[2] = d.fill.b; in.fill[3] = d.fill.a;
-    in.line[0] = line.r; in.line[1] = line.g; in.line[2] = line.b; in.line[3] = line.a;
+    in.fill[0] = d.fill.r;
+    in.fill[1] = d.fill.g;
+    in.fill[2] = d.fill.b;
+    in.fill[3] = d.fill.a;
+    in.line[0] = line.r;
+    in.line[1] = line.g;
+    in.line[2] = line.b;
+    in.line[3] = line.a;
     list_.disks.push_back(in);
   }
   list_.batches.back().count = list_.disks.size() - list_.batches.back().first;
+  vector_.ops.emplace_back(VectorList::Disks{{ds.begin(), ds.end()}});
 }
 
 void Canvas::segments(std::span<const Segment> segs, Cap cap) {
@@ -196,6 +258,7 @@ void Canvas::segments(std::span<const Segment> segs, Cap cap) {
     for (const Vec2& p : tris) list_.tris.push_back({float(p.x), float(p.y), c.r, c.g, c.b, c.a});
   }
   list_.batches.back().count = list_.tris.size() - list_.batches.back().first;
+  vector_.ops.emplace_back(VectorList::Segments{{segs.begin(), segs.end()}, cap});
 }
 
 void Canvas::arrow(Vec2 tail, Vec2 head, const ArrowStyle& st) {
@@ -223,6 +286,11 @@ void Canvas::arrow(Vec2 tail, Vec2 head, const ArrowStyle& st) {
   tris.push_back(base + n);
   tris.push_back(base - n);
   push_tris_px(tris, st.color);
+  const double k = 1.0 / s;
+  if (length(shaft_end - t) > 0.0)
+    vector_.ops.emplace_back(
+        VectorList::StrokePath{{t * k, shaft_end * k}, false, Stroke(st.color, st.width)});
+  vector_.ops.emplace_back(VectorList::Fill{{h * k, (base + n) * k, (base - n) * k}, st.color});
 }
 
 TextMetrics Canvas::measure(std::string_view markup, const Font& font) const {
@@ -249,15 +317,27 @@ Rect Canvas::place_text(Vec2 anchor, std::string_view markup, const TextStyle& s
   const TextLayout l = layout_text(markup, st.font, dpi_);
   double ox = 0.0, oy = 0.0;
   switch (st.halign) {
-    case HAlign::left: break;
-    case HAlign::center: ox = -0.5 * l.advance; break;
-    case HAlign::right: ox = -l.advance; break;
+    case HAlign::left:
+      break;
+    case HAlign::center:
+      ox = -0.5 * l.advance;
+      break;
+    case HAlign::right:
+      ox = -l.advance;
+      break;
   }
   switch (st.valign) {
-    case VAlign::baseline: break;
-    case VAlign::top: oy = l.ascent; break;
-    case VAlign::middle: oy = 0.5 * (l.ascent - l.descent); break;
-    case VAlign::bottom: oy = -l.descent; break;
+    case VAlign::baseline:
+      break;
+    case VAlign::top:
+      oy = l.ascent;
+      break;
+    case VAlign::middle:
+      oy = 0.5 * (l.ascent - l.descent);
+      break;
+    case VAlign::bottom:
+      oy = -l.descent;
+      break;
   }
   ox = std::round(ox);
   oy = std::round(oy);
@@ -287,6 +367,15 @@ Rect Canvas::place_text(Vec2 anchor, std::string_view markup, const TextStyle& s
       box.include(c);
   }
   if (draw) {
+    VectorList::Text vt;
+    vt.color = st.color;
+    vt.angle_deg = aligned ? std::round(quarter) * 90.0 : st.angle_deg;
+    const double k = 1.0 / px_per_pt();
+    for (const PlacedGlyph& g : l.glyphs) {
+      if (g.codepoint == ' ') continue;
+      vt.glyphs.push_back({g.face, g.size_px * k, g.codepoint, place(g.pen_x, g.baseline) * k});
+    }
+    if (!vt.glyphs.empty()) vector_.ops.emplace_back(std::move(vt));
     const Color c = st.color;
     const float inv = 1.0f / float(kAtlasSize);
     for (const PlacedGlyph& g : l.glyphs) {
@@ -299,8 +388,12 @@ Rect Canvas::place_text(Vec2 anchor, std::string_view markup, const TextStyle& s
       auto vtx = [&](Vec2 p, float u, float v) {
         list_.glyphs.push_back({float(p.x), float(p.y), u, v, c.r, c.g, c.b, c.a});
       };
-      vtx(p00, u0, v0); vtx(p10, u1, v0); vtx(p11, u1, v1);
-      vtx(p00, u0, v0); vtx(p11, u1, v1); vtx(p01, u0, v1);
+      vtx(p00, u0, v0);
+      vtx(p10, u1, v0);
+      vtx(p11, u1, v1);
+      vtx(p00, u0, v0);
+      vtx(p11, u1, v1);
+      vtx(p01, u0, v1);
       list_.batches.back().count = list_.glyphs.size() - list_.batches.back().first;
     }
   }
@@ -314,6 +407,16 @@ Image Canvas::render() const {
   return im;
 }
 
-void Canvas::save_png(const std::string& path) const { write_png(render(), path); }
+void Canvas::save_png(const std::string& path) const {
+  write_png(render(), path);
+}
+
+void Canvas::save_pdf(const std::string& path) const {
+  write_vector(vector_, VectorFormat::pdf, path);
+}
+
+void Canvas::save_svg(const std::string& path) const {
+  write_vector(vector_, VectorFormat::svg, path);
+}
 
 }  // namespace granudrag::render

@@ -14,12 +14,18 @@
 // render() hands the list to the OSMesa backend (gl_context.h) and returns
 // the pixels; recording needs no GL and any thread may build its own canvas.
 // A Canvas itself is not synchronised: one thread per canvas.
+//
+// The same calls also record a resolution-independent list (VectorList: paths,
+// strokes with their dashes, disks, cell images, glyph outlines, in pt) that
+// save_pdf() and save_svg() write through cairo (vector.h), so the PNG, PDF
+// and SVG of a figure come from one drawing code path.
 #pragma once
 
 #include <cstdint>
 #include <span>
 #include <string>
 #include <string_view>
+#include <variant>
 #include <vector>
 
 #include "render/color.h"
@@ -49,24 +55,24 @@ struct Stroke {
 };
 
 struct Disk {
-  Vec2 center;            // pt
-  double radius = 1.0;    // pt
+  Vec2 center;          // pt
+  double radius = 1.0;  // pt
   Color fill = colors::black;
   Color outline = colors::transparent;
   double outline_width = 0.0;  // pt, drawn inside the radius
 };
 
 struct Segment {
-  Vec2 a, b;             // pt
-  double width = 0.75;   // pt
+  Vec2 a, b;            // pt
+  double width = 0.75;  // pt
   Color color = colors::black;
 };
 
 struct ArrowStyle {
   Color color = colors::black;
-  double width = 0.75;        // shaft, pt
-  double head_length = 4.0;   // pt
-  double head_width = 3.0;    // pt (full width of the head's base)
+  double width = 0.75;       // shaft, pt
+  double head_length = 4.0;  // pt
+  double head_width = 3.0;   // pt (full width of the head's base)
 };
 
 enum class HAlign { left, center, right };
@@ -116,8 +122,8 @@ struct DrawList {
   };
   struct Batch {
     Kind kind;
-    int clip;       // index into clips
-    int page;       // glyph atlas page (glyph batches)
+    int clip;  // index into clips
+    int page;  // glyph atlas page (glyph batches)
     std::size_t first;
     std::size_t count;  // vertices (triangles, glyphs) or instances (disks)
   };
@@ -130,6 +136,58 @@ struct DrawList {
   std::vector<GlyphVertex> glyphs;
   std::vector<ClipRect> clips;
   std::vector<Batch> batches;
+};
+
+// The recorded page as vector operations (pt, origin top-left, y down), in
+// painter's order. Public for the PDF/SVG writer and tests.
+struct VectorList {
+  struct PushClip {
+    Rect rect;  // intersected with the enclosing clip
+  };
+  struct PopClip {};
+  struct Fill {  // one closed polygon, non-zero winding
+    std::vector<Vec2> points;
+    Color color;
+  };
+  struct StrokePath {
+    std::vector<Vec2> points;
+    bool closed = false;
+    Stroke stroke;
+  };
+  struct Shaded {  // triangles, colour interpolated between the vertices
+    std::vector<Vec2> points;
+    std::vector<Color> colors;
+  };
+  struct Cells {  // a grid of flat cells as an image: nx x ny, row 0 at rect.y0
+    Rect rect;
+    int nx = 0, ny = 0;
+    std::vector<Color> colors;  // row-major, transparent where nothing is drawn
+  };
+  struct Disks {
+    std::vector<Disk> disks;
+  };
+  struct Segments {
+    std::vector<Segment> segments;
+    Cap cap = Cap::butt;
+  };
+  struct Glyph {
+    int face = 0;       // font_file(face)
+    double size = 0.0;  // pt (em)
+    std::uint32_t codepoint = 0;
+    Vec2 origin;  // pen on the baseline, pt
+  };
+  struct Text {
+    std::vector<Glyph> glyphs;
+    Color color;
+    double angle_deg = 0.0;  // counter-clockwise on the page, about each glyph's origin
+  };
+  using Op =
+      std::variant<PushClip, PopClip, Fill, StrokePath, Shaded, Cells, Disks, Segments, Text>;
+
+  double width = 0.0;   // pt
+  double height = 0.0;  // pt
+  Color background = colors::white;
+  std::vector<Op> ops;
 };
 
 class Canvas {
@@ -163,6 +221,12 @@ class Canvas {
   void line(Vec2 a, Vec2 b, const Stroke& s);
   // Triangles with one colour per vertex (pt), 3 vertices each.
   void triangles(std::span<const Vec2> pts, std::span<const Color> colors);
+  // A grid of flat-coloured cells: cell (i, j) spans [ex[i], ex[i+1]] x
+  // [ey[j], ey[j+1]] (pt; each edge list monotone, either direction);
+  // colors has ex.size()-1 by ey.size()-1 entries, i fastest. Transparent
+  // cells are not drawn. In PDF/SVG the grid is one image, so neighbouring
+  // cells show no seams.
+  void cells(std::span<const double> ex, std::span<const double> ey, std::span<const Color> colors);
   void disk(Vec2 c, double r, Color fill, Color outline = colors::transparent,
             double outline_width = 0.0);
   void disks(std::span<const Disk> disks);
@@ -177,9 +241,14 @@ class Canvas {
   Rect text_box(Vec2 anchor, std::string_view markup, const TextStyle& style) const;
 
   const DrawList& draw_list() const { return list_; }
+  const VectorList& vector_list() const { return vector_; }
   // Renders through the process-wide OSMesa context (thread-safe, see gl_context.h).
   Image render() const;
   void save_png(const std::string& path) const;
+  // The page as vector files (vector.h): same size in pt, text as outlines
+  // of the DejaVu fonts, reproducible bytes.
+  void save_pdf(const std::string& path) const;
+  void save_svg(const std::string& path) const;
 
  private:
   Vec2 px(Vec2 pt) const { return pt * px_per_pt(); }
@@ -191,6 +260,7 @@ class Canvas {
 
   double dpi_;
   DrawList list_;
+  VectorList vector_;
   std::vector<DrawList::ClipRect> clip_stack_;
   int clip_index_ = -1;  // clip of the last batch
 };

@@ -12,7 +12,9 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-bool finite(Vec2 p) { return std::isfinite(p.x) && std::isfinite(p.y); }
+bool finite(Vec2 p) {
+  return std::isfinite(p.x) && std::isfinite(p.y);
+}
 
 // Polygon of a non-circular marker with "radius" r (pt) around c.
 std::vector<Vec2> marker_shape(MarkerShape s, Vec2 c, double r) {
@@ -39,7 +41,8 @@ std::vector<Vec2> marker_shape(MarkerShape s, Vec2 c, double r) {
       }
       break;
     }
-    case MarkerShape::circle: break;
+    case MarkerShape::circle:
+      break;
   }
   return p;
 }
@@ -60,7 +63,8 @@ void draw_marker(Canvas& cv, Vec2 at, const Marker& m) {
     return;
   }
   // Outline centred half a line width inside the nominal shape.
-  const double shrink = std::max(0.0, r - 0.5 * m.line_width * (m.shape == MarkerShape::square ? 1.0 : 1.6));
+  const double shrink =
+      std::max(0.0, r - 0.5 * m.line_width * (m.shape == MarkerShape::square ? 1.0 : 1.6));
   if (m.open_fill.a > 0.0f) cv.polygon(marker_shape(m.shape, at, r), m.open_fill);
   Stroke s(m.color, m.line_width);
   s.join = Join::miter;
@@ -73,21 +77,43 @@ Panel::Panel(Canvas& canvas, const Rect& frame) : canvas_(canvas), frame_(frame)
 Panel& Panel::x_axis(double lo, double hi, Scale s) {
   if (!(hi != lo) || (s == Scale::log && !(lo > 0.0 && hi > 0.0)))
     throw std::invalid_argument("Panel::x_axis: bad range");
-  xlo_ = lo; xhi_ = hi; xs_ = s;
+  xlo_ = lo;
+  xhi_ = hi;
+  xs_ = s;
   return *this;
 }
 Panel& Panel::y_axis(double lo, double hi, Scale s) {
   if (!(hi != lo) || (s == Scale::log && !(lo > 0.0 && hi > 0.0)))
     throw std::invalid_argument("Panel::y_axis: bad range");
-  ylo_ = lo; yhi_ = hi; ys_ = s;
+  ylo_ = lo;
+  yhi_ = hi;
+  ys_ = s;
   return *this;
 }
-Panel& Panel::x_label(std::string m) { xlabel_ = std::move(m); return *this; }
-Panel& Panel::y_label(std::string m) { ylabel_ = std::move(m); return *this; }
-Panel& Panel::x_ticks(std::vector<Tick> t) { xticks_ = std::move(t); return *this; }
-Panel& Panel::y_ticks(std::vector<Tick> t) { yticks_ = std::move(t); return *this; }
-Panel& Panel::x_tick_target(int n) { xtarget_ = n; return *this; }
-Panel& Panel::y_tick_target(int n) { ytarget_ = n; return *this; }
+Panel& Panel::x_label(std::string m) {
+  xlabel_ = std::move(m);
+  return *this;
+}
+Panel& Panel::y_label(std::string m) {
+  ylabel_ = std::move(m);
+  return *this;
+}
+Panel& Panel::x_ticks(std::vector<Tick> t) {
+  xticks_ = std::move(t);
+  return *this;
+}
+Panel& Panel::y_ticks(std::vector<Tick> t) {
+  yticks_ = std::move(t);
+  return *this;
+}
+Panel& Panel::x_tick_target(int n) {
+  xtarget_ = n;
+  return *this;
+}
+Panel& Panel::y_tick_target(int n) {
+  ytarget_ = n;
+  return *this;
+}
 
 Panel& Panel::equal_aspect(AspectFit fit, Corner anchor) {
   if (xs_ != Scale::linear || ys_ != Scale::linear)
@@ -106,11 +132,15 @@ Panel& Panel::equal_aspect(AspectFit fit, Corner anchor) {
     const double s = std::min(sx, sy);
     // Grow the range of the axis that has room, about its centre.
     if (sx > s + 1e-12) {
-      const double half = 0.5 * frame_.width() / s * (xhi_ > xlo_ ? 1.0 : -1.0), c = 0.5 * (xlo_ + xhi_);
-      xlo_ = c - half; xhi_ = c + half;
+      const double half = 0.5 * frame_.width() / s * (xhi_ > xlo_ ? 1.0 : -1.0),
+                   c = 0.5 * (xlo_ + xhi_);
+      xlo_ = c - half;
+      xhi_ = c + half;
     } else if (sy > s + 1e-12) {
-      const double half = 0.5 * frame_.height() / s * (yhi_ > ylo_ ? 1.0 : -1.0), c = 0.5 * (ylo_ + yhi_);
-      ylo_ = c - half; yhi_ = c + half;
+      const double half = 0.5 * frame_.height() / s * (yhi_ > ylo_ ? 1.0 : -1.0),
+                   c = 0.5 * (ylo_ + yhi_);
+      ylo_ = c - half;
+      yhi_ = c + half;
     }
   }
   return *this;
@@ -138,9 +168,15 @@ double Panel::map_y(double y) const {
   return frame_.y1 - t * frame_.height();
 }
 
-Vec2 Panel::map(double x, double y) const { return {map_x(x), map_y(y)}; }
-double Panel::x_scale() const { return frame_.width() / (xhi_ - xlo_); }
-double Panel::y_scale() const { return frame_.height() / (yhi_ - ylo_); }
+Vec2 Panel::map(double x, double y) const {
+  return {map_x(x), map_y(y)};
+}
+double Panel::x_scale() const {
+  return frame_.width() / (xhi_ - xlo_);
+}
+double Panel::y_scale() const {
+  return frame_.height() / (yhi_ - ylo_);
+}
 
 std::vector<Tick> Panel::x_tick_list() const {
   if (xticks_) return *xticks_;
@@ -261,24 +297,16 @@ void Panel::field(const ScalarField& f, const ColorMap& cmap, double vmin, doubl
   const double dx = f.nx > 1 ? f.dx() : (f.x1 - f.x0), dy = f.ny > 1 ? f.dy() : (f.y1 - f.y0);
   for (int i = 0; i <= f.nx; ++i) ex[std::size_t(i)] = map_x(f.x0 + (i - 0.5) * dx);
   for (int j = 0; j <= f.ny; ++j) ey[std::size_t(j)] = map_y(f.y0 + (j - 0.5) * dy);
-  std::vector<Vec2> pts;
-  std::vector<Color> cols;
-  pts.reserve(f.values.size() * 6);
-  cols.reserve(f.values.size() * 6);
+  std::vector<Color> cols(f.values.size(), colors::transparent);
   for (int j = 0; j < f.ny; ++j) {
     for (int i = 0; i < f.nx; ++i) {
       const double v = f.at(i, j);
-      if (!std::isfinite(v)) continue;
-      const Color c = cmap.map(v, vmin, vmax);
-      const Vec2 a{ex[i], ey[j]}, b{ex[i + 1], ey[j]}, cc{ex[i + 1], ey[j + 1]}, d{ex[i], ey[j + 1]};
-      for (const Vec2& p : {a, b, cc, a, cc, d}) {
-        pts.push_back(p);
-        cols.push_back(c);
-      }
+      if (std::isfinite(v))
+        cols[std::size_t(j) * std::size_t(f.nx) + std::size_t(i)] = cmap.map(v, vmin, vmax);
     }
   }
   canvas_.push_clip(frame_);
-  canvas_.triangles(pts, cols);
+  canvas_.cells(ex, ey, cols);
   canvas_.pop_clip();
 }
 
@@ -297,7 +325,9 @@ Rect Panel::text(Vec2 data, std::string_view markup, const TextStyle& st) {
   return canvas_.text(map(data), markup, st);
 }
 
-Rect Panel::draw_axes(const AxesStyle& st) { return layout_axes(st, true); }
+Rect Panel::draw_axes(const AxesStyle& st) {
+  return layout_axes(st, true);
+}
 
 Rect Panel::axes_box(const AxesStyle& st) const {
   return const_cast<Panel*>(this)->layout_axes(st, false);
@@ -482,22 +512,21 @@ Rect colorbar(Canvas& cv, const Rect& bar, const ColorMap& cmap, double vmin, do
               std::optional<std::vector<Tick>> ticks) {
   // Gradient: one cell per table entry.
   const int n = ColorMap::kSize;
-  std::vector<Vec2> pts;
-  std::vector<Color> cols;
-  for (int k = 0; k < n; ++k) {
-    const double t0 = double(k) / n, t1 = double(k + 1) / n;
-    Rect cell = vertical ? Rect{bar.x0, bar.y1 - t1 * bar.height(), bar.x1, bar.y1 - t0 * bar.height()}
-                         : Rect{bar.x0 + t0 * bar.width(), bar.y0, bar.x0 + t1 * bar.width(), bar.y1};
-    const Color c = cmap((k + 0.5) / n);
-    const Vec2 a{cell.x0, cell.y0}, b{cell.x1, cell.y0}, cc{cell.x1, cell.y1}, d{cell.x0, cell.y1};
-    for (const Vec2& p : {a, b, cc, a, cc, d}) {
-      pts.push_back(p);
-      cols.push_back(c);
-    }
+  std::vector<double> along(std::size_t(n) + 1);
+  std::vector<Color> cols(static_cast<std::size_t>(n));
+  for (int k = 0; k <= n; ++k) {
+    const double t = double(k) / n;
+    along[std::size_t(k)] = vertical ? bar.y1 - t * bar.height() : bar.x0 + t * bar.width();
   }
-  cv.triangles(pts, cols);
+  for (int k = 0; k < n; ++k) cols[std::size_t(k)] = cmap((k + 0.5) / n);
+  const double across_x[2] = {bar.x0, bar.x1}, across_y[2] = {bar.y0, bar.y1};
+  if (vertical)
+    cv.cells(across_x, along, cols);
+  else
+    cv.cells(along, across_y, cols);
   Rect box = bar;
-  const std::vector<Tick> tl = ticks ? *ticks : linear_ticks(std::min(vmin, vmax), std::max(vmin, vmax), 4);
+  const std::vector<Tick> tl =
+      ticks ? *ticks : linear_ticks(std::min(vmin, vmax), std::max(vmin, vmax), 4);
   Stroke tick(st.color, st.tick_width);
   TextStyle ts;
   ts.font = st.tick_font;
@@ -556,12 +585,15 @@ Rect color_wheel(Canvas& cv, Vec2 c, double radius, double hole_fraction, bool a
   const double r0 = radius * std::clamp(hole_fraction, 0.0, 0.95), r1 = radius;
   std::vector<Vec2> pts;
   std::vector<Color> cols;
-  auto at = [&](double r, double th) { return Vec2{c.x + r * std::cos(th), c.y - r * std::sin(th)}; };
+  auto at = [&](double r, double th) {
+    return Vec2{c.x + r * std::cos(th), c.y - r * std::sin(th)};
+  };
   for (int k = 0; k < n; ++k) {
     const double a0 = 2.0 * M_PI * k / n, a1 = 2.0 * M_PI * (k + 1) / n;
     const Color c0 = angle_color(a0), c1 = angle_color(a1);
     const Vec2 p00 = at(r0, a0), p10 = at(r1, a0), p01 = at(r0, a1), p11 = at(r1, a1);
-    for (auto [p, col] : {std::pair{p00, c0}, {p10, c0}, {p11, c1}, {p00, c0}, {p11, c1}, {p01, c1}}) {
+    for (auto [p, col] :
+         {std::pair{p00, c0}, {p10, c0}, {p11, c1}, {p00, c0}, {p11, c1}, {p01, c1}}) {
       pts.push_back(p);
       cols.push_back(col);
     }

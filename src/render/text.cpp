@@ -29,7 +29,8 @@ struct GlyphEntry {
 };
 
 struct Page {
-  std::vector<std::uint8_t> pixels = std::vector<std::uint8_t>(std::size_t(kAtlasSize) * kAtlasSize, 0);
+  std::vector<std::uint8_t> pixels =
+      std::vector<std::uint8_t>(std::size_t(kAtlasSize) * kAtlasSize, 0);
   int shelf_x = 1, shelf_y = 1, shelf_h = 0;
   std::uint64_t generation = 0;
 };
@@ -64,7 +65,9 @@ class FontCache {
     f.current_size = size26;
   }
 
-  bool has_char(int index, std::uint32_t cp) { return FT_Get_Char_Index(face(index).face, cp) != 0; }
+  bool has_char(int index, std::uint32_t cp) {
+    return FT_Get_Char_Index(face(index).face, cp) != 0;
+  }
 
   const GlyphEntry& glyph(int index, long size26, std::uint32_t cp) {
     const auto key = std::make_tuple(index, size26, cp);
@@ -90,7 +93,8 @@ class FontCache {
       Page& p = pages_[std::size_t(e.page)];
       for (int r = 0; r < e.h; ++r) {
         const std::uint8_t* src = bm.buffer + std::ptrdiff_t(r) * bm.pitch;
-        std::copy(src, src + e.w, &p.pixels[std::size_t(e.ay + r) * kAtlasSize + std::size_t(e.ax)]);
+        std::copy(src, src + e.w,
+                  &p.pixels[std::size_t(e.ay + r) * kAtlasSize + std::size_t(e.ax)]);
       }
       ++p.generation;
     }
@@ -120,9 +124,7 @@ class FontCache {
   }
 
   void open(int index) {
-    static const char* const names[4] = {"DejaVuSans.ttf", "DejaVuSans-Bold.ttf", "DejaVuSerif.ttf",
-                                         "DejaVuSerif-Bold.ttf"};
-    const std::string path = g_font_dir + "/" + names[index];
+    const std::string path = font_file(index);
     FaceInfo& f = faces_[index];
     if (FT_New_Face(lib_, path.c_str(), 0, &f.face))
       throw std::runtime_error("FreeType: cannot open font " + path);
@@ -165,32 +167,32 @@ class FontCache {
 // Command names and their code points.
 const std::unordered_map<std::string_view, std::uint32_t>& symbols() {
   static const std::unordered_map<std::string_view, std::uint32_t> m = {
-      {"alpha", 0x3B1}, {"beta", 0x3B2}, {"gamma", 0x3B3}, {"delta", 0x3B4},
-      {"epsilon", 0x3F5}, {"varepsilon", 0x3B5}, {"zeta", 0x3B6}, {"eta", 0x3B7},
-      {"theta", 0x3B8}, {"vartheta", 0x3D1}, {"iota", 0x3B9}, {"kappa", 0x3BA},
-      {"lambda", 0x3BB}, {"mu", 0x3BC}, {"nu", 0x3BD}, {"xi", 0x3BE}, {"pi", 0x3C0},
-      {"varpi", 0x3D6}, {"rho", 0x3C1}, {"varrho", 0x3F1}, {"sigma", 0x3C3},
-      {"varsigma", 0x3C2}, {"tau", 0x3C4}, {"upsilon", 0x3C5}, {"phi", 0x3D5},
-      {"varphi", 0x3C6}, {"chi", 0x3C7}, {"psi", 0x3C8}, {"omega", 0x3C9},
-      {"Gamma", 0x393}, {"Delta", 0x394}, {"Theta", 0x398}, {"Lambda", 0x39B},
-      {"Xi", 0x39E}, {"Pi", 0x3A0}, {"Sigma", 0x3A3}, {"Upsilon", 0x3A5}, {"Phi", 0x3A6},
-      {"Psi", 0x3A8}, {"Omega", 0x3A9},
-      {"times", 0xD7}, {"pm", 0xB1}, {"mp", 0x2213}, {"cdot", 0xB7}, {"infty", 0x221E},
-      {"approx", 0x2248}, {"sim", 0x223C}, {"simeq", 0x2243}, {"leq", 0x2264}, {"le", 0x2264},
-      {"geq", 0x2265}, {"ge", 0x2265}, {"neq", 0x2260}, {"propto", 0x221D},
-      {"partial", 0x2202}, {"nabla", 0x2207}, {"degree", 0xB0}, {"circ", 0x2218},
-      {"langle", 0x27E8}, {"rangle", 0x27E9}, {"ell", 0x2113}, {"hbar", 0x210F},
-      {"to", 0x2192}, {"rightarrow", 0x2192}, {"leftarrow", 0x2190}, {"cdots", 0x22EF},
-      {"ldots", 0x2026}, {"prime", 0x2032}, {"minus", 0x2212}, {"perp", 0x22A5},
-      {"parallel", 0x2225}, {"sqrt", 0x221A}, {"sum", 0x2211}, {"int", 0x222B},
-      {"AA", 0xC5}, {"vert", 0x7C}};
+      {"alpha", 0x3B1},      {"beta", 0x3B2},       {"gamma", 0x3B3},     {"delta", 0x3B4},
+      {"epsilon", 0x3F5},    {"varepsilon", 0x3B5}, {"zeta", 0x3B6},      {"eta", 0x3B7},
+      {"theta", 0x3B8},      {"vartheta", 0x3D1},   {"iota", 0x3B9},      {"kappa", 0x3BA},
+      {"lambda", 0x3BB},     {"mu", 0x3BC},         {"nu", 0x3BD},        {"xi", 0x3BE},
+      {"pi", 0x3C0},         {"varpi", 0x3D6},      {"rho", 0x3C1},       {"varrho", 0x3F1},
+      {"sigma", 0x3C3},      {"varsigma", 0x3C2},   {"tau", 0x3C4},       {"upsilon", 0x3C5},
+      {"phi", 0x3D5},        {"varphi", 0x3C6},     {"chi", 0x3C7},       {"psi", 0x3C8},
+      {"omega", 0x3C9},      {"Gamma", 0x393},      {"Delta", 0x394},     {"Theta", 0x398},
+      {"Lambda", 0x39B},     {"Xi", 0x39E},         {"Pi", 0x3A0},        {"Sigma", 0x3A3},
+      {"Upsilon", 0x3A5},    {"Phi", 0x3A6},        {"Psi", 0x3A8},       {"Omega", 0x3A9},
+      {"times", 0xD7},       {"pm", 0xB1},          {"mp", 0x2213},       {"cdot", 0xB7},
+      {"infty", 0x221E},     {"approx", 0x2248},    {"sim", 0x223C},      {"simeq", 0x2243},
+      {"leq", 0x2264},       {"le", 0x2264},        {"geq", 0x2265},      {"ge", 0x2265},
+      {"neq", 0x2260},       {"propto", 0x221D},    {"partial", 0x2202},  {"nabla", 0x2207},
+      {"degree", 0xB0},      {"circ", 0x2218},      {"langle", 0x27E8},   {"rangle", 0x27E9},
+      {"ell", 0x2113},       {"hbar", 0x210F},      {"to", 0x2192},       {"rightarrow", 0x2192},
+      {"leftarrow", 0x2190}, {"cdots", 0x22EF},     {"ldots", 0x2026},    {"prime", 0x2032},
+      {"minus", 0x2212},     {"perp", 0x22A5},      {"parallel", 0x2225}, {"sqrt", 0x221A},
+      {"sum", 0x2211},       {"int", 0x222B},       {"AA", 0xC5},         {"vert", 0x7C}};
   return m;
 }
 
 struct Style {
-  int face = 0;          // family * 2 + bold
+  int face = 0;  // family * 2 + bold
   double size_px = 10.0;
-  double shift = 0.0;    // baseline raise, px (up positive)
+  double shift = 0.0;  // baseline raise, px (up positive)
 };
 
 class Layouter {
@@ -235,6 +237,9 @@ class Layouter {
     PlacedGlyph pg;
     pg.codepoint = cp;
     pg.baseline = -int(std::lround(st.shift));
+    pg.face = face;
+    pg.size_px = double(sz) / 64.0;
+    pg.pen_x = int(std::lround(pen_));
     if (g.page >= 0) {
       pg.page = g.page;
       pg.atlas_x = g.ax;
@@ -261,7 +266,10 @@ class Layouter {
     if (c == '{') {
       int depth = 0;
       for (std::size_t q = p; q < s_.size(); ++q) {
-        if (s_[q] == '\\') { ++q; continue; }
+        if (s_[q] == '\\') {
+          ++q;
+          continue;
+        }
         if (s_[q] == '{') ++depth;
         if (s_[q] == '}' && --depth == 0) return q + 1;
       }
@@ -273,8 +281,9 @@ class Layouter {
       while (q < s_.size() && std::isalpha(static_cast<unsigned char>(s_[q]))) ++q;
       // \bf{..} and friends take their group along.
       const std::string_view name = s_.substr(p + 1, q - p - 1);
-      if ((name == "bf" || name == "rm" || name == "mathrm" || name == "mathbf" ||
-           name == "text" || name == "textbf") && q < s_.size() && s_[q] == '{')
+      if ((name == "bf" || name == "rm" || name == "mathrm" || name == "mathbf" || name == "text" ||
+           name == "textbf") &&
+          q < s_.size() && s_[q] == '{')
         return atom_end(q);
       return q;
     }
@@ -348,9 +357,20 @@ class Layouter {
       const char d = s_[pos_];
       if (!std::isalpha(static_cast<unsigned char>(d))) {
         ++pos_;
-        if (d == ',') { pen_ += st.size_px / 6.0; break_kerning(); return; }
-        if (d == ';') { pen_ += st.size_px * 0.28; break_kerning(); return; }
-        if (d == ' ') { emit(' ', st); return; }
+        if (d == ',') {
+          pen_ += st.size_px / 6.0;
+          break_kerning();
+          return;
+        }
+        if (d == ';') {
+          pen_ += st.size_px * 0.28;
+          break_kerning();
+          return;
+        }
+        if (d == ' ') {
+          emit(' ', st);
+          return;
+        }
         emit(std::uint32_t(static_cast<unsigned char>(d)), st);  // \\ \{ \} \_ \^ \$
         return;
       }
@@ -367,7 +387,11 @@ class Layouter {
         parse_group_or_atom(st);
         return;
       }
-      if (name == "quad") { pen_ += st.size_px; break_kerning(); return; }
+      if (name == "quad") {
+        pen_ += st.size_px;
+        break_kerning();
+        return;
+      }
       const auto& sym = symbols();
       auto it = sym.find(name);
       if (it != sym.end()) {
@@ -399,6 +423,13 @@ class Layouter {
 
 }  // namespace
 
+std::string font_file(int face) {
+  static const char* const names[4] = {"DejaVuSans.ttf", "DejaVuSans-Bold.ttf", "DejaVuSerif.ttf",
+                                       "DejaVuSerif-Bold.ttf"};
+  if (face < 0 || face > 3) throw std::out_of_range("font_file: face index outside 0..3");
+  return g_font_dir + "/" + names[face];
+}
+
 void set_font_directory(const std::string& dir) {
   FontCache& fc = FontCache::instance();
   std::lock_guard<std::mutex> lock(fc.mutex);
@@ -424,9 +455,15 @@ int atlas_page_count() {
 }
 
 namespace detail {
-void lock_atlas() { FontCache::instance().mutex.lock(); }
-void unlock_atlas() { FontCache::instance().mutex.unlock(); }
-AtlasPageView atlas_page_unlocked(int page) { return FontCache::instance().page(page); }
+void lock_atlas() {
+  FontCache::instance().mutex.lock();
+}
+void unlock_atlas() {
+  FontCache::instance().mutex.unlock();
+}
+AtlasPageView atlas_page_unlocked(int page) {
+  return FontCache::instance().page(page);
+}
 }  // namespace detail
 
 }  // namespace granudrag::render

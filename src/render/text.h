@@ -41,22 +41,31 @@ struct Font {
 void set_font_directory(const std::string& dir);
 
 struct PlacedGlyph {
-  int page = -1;       // atlas page (-1: nothing to draw, e.g. a space)
-  int atlas_x = 0;     // bitmap position in the page
+  int page = -1;    // atlas page (-1: nothing to draw, e.g. a space)
+  int atlas_x = 0;  // bitmap position in the page
   int atlas_y = 0;
-  int w = 0;           // bitmap size in pixels
+  int w = 0;  // bitmap size in pixels
   int h = 0;
-  int x = 0;           // bitmap top-left relative to the layout origin, px,
-  int y = 0;           // y down (origin: left end of the main baseline)
-  int baseline = 0;    // baseline of this glyph relative to the main one (px, y down)
+  int x = 0;         // bitmap top-left relative to the layout origin, px,
+  int y = 0;         // y down (origin: left end of the main baseline)
+  int baseline = 0;  // baseline of this glyph relative to the main one (px, y down)
   std::uint32_t codepoint = 0;
+  // For outline (vector) output: the face (family * 2 + bold, see
+  // font_file), the pixel size the bitmap was rendered at, and the pen
+  // position on the glyph's baseline (px, relative to the layout origin).
+  int face = 0;
+  double size_px = 0.0;
+  int pen_x = 0;
 };
+
+// The font file of a face index (family * 2 + bold) in the font directory.
+std::string font_file(int face);
 
 struct TextLayout {
   std::vector<PlacedGlyph> glyphs;
-  double advance = 0.0;   // px, pen travel
-  double ascent = 0.0;    // px above the main baseline: cap height of every run
-  double descent = 0.0;   // px below it: font descender of every run
+  double advance = 0.0;      // px, pen travel
+  double ascent = 0.0;       // px above the main baseline: cap height of every run
+  double descent = 0.0;      // px below it: font descender of every run
   Rect ink = Rect::empty();  // union of glyph bitmaps, px relative to origin
 };
 

@@ -265,13 +265,19 @@ TEST(Figures, Fig4TableFitAndDpi) {
   EXPECT_EQ(h.data.bytes("csv"), r.data.bytes("csv"));
 }
 
-TEST(Figures, ExportsArePngAndCsvOfTheArtifact) {
+TEST(Figures, ExportsArePngPdfSvgAndCsvOfTheArtifact) {
   const io::Config cfg = config();
   pipeline::StageResult r = run_stage(fig2_stage(), cfg, fig2_input);
   auto files = fig2_stage().exports(r.data);
-  ASSERT_EQ(files.size(), 2u);
+  ASSERT_EQ(files.size(), 4u);
   EXPECT_EQ(files[0].name, "fig2.png");
-  EXPECT_EQ(files[1].name, "fig2.csv");
+  EXPECT_EQ(files[1].name, "fig2.pdf");
+  EXPECT_EQ(files[2].name, "fig2.svg");
+  EXPECT_EQ(files[3].name, "fig2.csv");
   EXPECT_EQ(files[0].contents, r.data.bytes("png"));
+  const auto& pdf = files[1].contents;
+  const auto& svg = files[2].contents;
+  EXPECT_EQ(std::string(pdf.begin(), pdf.begin() + 5), "%PDF-");
+  EXPECT_NE(std::string(svg.begin(), svg.end()).find("<svg"), std::string::npos);
   EXPECT_TRUE(fig2_stage().has_exports());
 }

@@ -34,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "../render/vector_raster.h"
 #include "render/gl_context.h"
 #include "render/image.h"
 
@@ -222,6 +223,62 @@ TEST_P(FigureRegression, DataThenPixelsMatchTheReference) {
   }
   EXPECT_TRUE(ok) << name << ": the pixels changed: " << why.str();
 }
+
+// 3. the vector pages: the PDF and SVG of each figure, rasterised by
+// independent renderers (poppler, librsvg) at the PNG's size, show the page
+// the PNG shows. They differ from OSMesa's pixels only where edges are
+// anti-aliased differently and glyphs are hinted differently, which bounds
+// the share of strongly differing pixels; a missing element, a shifted panel
+// or a wrong colour exceeds it. The PNG itself is held to the reference above.
+// Measured (pixels with no match within 1 px and 48 levels): librsvg 0.06-0.19%
+// of the page; poppler's Splash 0.8-1.6%, because it snaps strokes to whole
+// pixels (a 0.75 pt line at 300 dpi is 3.1 px in the PNG and 4 px there). The
+// SVG, which replays the same operations as the PDF, carries the tight check.
+constexpr double kSvgUnmatchedTol = 0.005;
+constexpr double kPdfUnmatchedTol = 0.025;
+
+class VectorPages : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(VectorPages, PdfAndSvgDrawThePngsPage) {
+  const std::string name = GetParam();
+  const fs::path png_path = kOut / (name + ".png");
+  ASSERT_TRUE(fs::exists(png_path)) << png_path << " missing: did paper.ci_profile run?";
+  const granudrag::render::Image png = granudrag::render::read_png(png_path.string());
+  fs::create_directories(kFailureDir);
+  for (const std::string ext : {"pdf", "svg"}) {
+    const fs::path page = kOut / (name + "." + ext);
+    ASSERT_TRUE(fs::exists(page)) << page << " missing";
+    const fs::path copy = kFailureDir / (name + "." + ext);
+    fs::copy_file(page, copy, fs::copy_options::overwrite_existing);
+    const granudrag::render::Image im =
+        ext == "pdf" ? granudrag::render::test::rasterize_pdf(copy, png.width, png.height)
+                     : granudrag::render::test::rasterize_svg(copy, png.width, png.height);
+    ASSERT_EQ(im.width, png.width);
+    ASSERT_EQ(im.height, png.height);
+    const auto d = granudrag::render::compare_images(png, im);
+    const double unmatched = granudrag::render::test::fraction_unmatched(png, im, 48);
+    std::printf("[vector] %s.%s against its PNG: RMS %.2f, %.3f%% of pixels unmatched\n",
+                name.c_str(), ext.c_str(), d.rms, 100.0 * unmatched);
+    const double allowed = ext == "pdf" ? kPdfUnmatchedTol : kSvgUnmatchedTol;
+    const bool ok = unmatched <= allowed;
+    if (!ok) {
+      const fs::path diff = kFailureDir / (name + "." + ext + ".diff.png");
+      granudrag::render::write_diff_png(png, im, diff.string());
+      ADD_FAILURE() << name << "." << ext << " does not draw the PNG's page: " << 100.0 * unmatched
+                    << "% of pixels have no match within 1 px and 48 levels "
+                    << "(allowed " << 100.0 * allowed << "%; RMS " << d.rms
+                    << ")\n  rasterised: " << copy.string()
+                    << (ext == "pdf" ? ".poppler.png" : ".rsvg.png")
+                    << "\n  png:        " << png_path.string()
+                    << "\n  diff:       " << diff.string();
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(CiProfile, VectorPages, ::testing::ValuesIn(kFigures),
+                         [](const ::testing::TestParamInfo<const char*>& info) {
+                           return std::string(info.param);
+                         });
 
 INSTANTIATE_TEST_SUITE_P(CiProfile, FigureRegression, ::testing::ValuesIn(kFigures),
                          [](const ::testing::TestParamInfo<const char*>& info) {

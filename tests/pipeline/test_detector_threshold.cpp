@@ -124,8 +124,7 @@ TEST(DetectorThreshold, OnePercentAboveYieldTurnsMovingWhenTheWindowHoldsOneDiam
   EXPECT_EQ(before.verdict, analysis::StopVerdict::Stuck);
   EXPECT_NE(after.verdict, analysis::StopVerdict::Stuck);
   for (double time = 750.0; time < t_flip - 10.0; time += 250.0)
-    EXPECT_EQ(check_at(t, time, coarse).verdict, analysis::StopVerdict::Stuck)
-        << "at t = " << time;
+    EXPECT_EQ(check_at(t, time, coarse).verdict, analysis::StopVerdict::Stuck) << "at t = " << time;
   // On the last 2000 t0 the classifier calls it moving, and accelerating:
   // not creeping.
   const std::size_t w = static_cast<std::size_t>(2000.0 / t.interval);
