@@ -27,7 +27,7 @@ double value_of(const std::map<std::string, io::Value>& o, const io::Config& c,
 class FigA1Stage final : public FigureStage {
  public:
   std::string name() const override { return "figA1"; }
-  int version() const override { return 6; }
+  int version() const override { return 8; }
   std::string description() const override {
     return "Fig. A.1: V* against F*_drag for two and three intruders";
   }
@@ -57,24 +57,18 @@ class FigA1Stage final : public FigureStage {
                    static_cast<int>(ctx.integer("scene.N_intruder"))};
     std::vector<SweepPoint> points;
     for (const auto& n : input_names(ctx)) points.push_back({n, "", {}});
-    FvData data = collect_fv(ctx, points, def, [](int, int n) {
-      Marker m;
-      m.filled = false;
-      m.size = 4.5;
-      m.line_width = 0.7;
-      m.shape = n == 3 ? MarkerShape::circle : MarkerShape::square;
-      m.color = n == 3 ? colors::red : colors::blue;
-      return m;
-    });
+    FvData data = collect_fv(ctx, points, def, [](int, int) { return Marker{}; });
     for (auto& s : data.series) {
-      // "three, Delta = 20d" -> "three intruders"; the caption gives Delta.
-      const bool three = s.marker.shape == MarkerShape::circle;
-      s.label = three ? "three intruders" : "two intruders";
+      // The two-intruder series as in Fig. 2; "three, Delta = 20d" -> "three
+      // intruders" (the caption gives Delta).
+      s.marker = fv_series_marker(s.n_intruder, s.delta, s.phi, def);
+      s.label = std::string(s.n_intruder == 3 ? "three" : "two") +
+                " intruders, \\Delta = " + number_text(s.delta) + "d";
     }
     FigureOutput out;
     out.table = fv_table(data);
     Canvas canvas(page.width_in, ctx.real("figA1.height"), page.dpi);
-    PlotFrame frame = draw_fv(canvas, canvas.bounds().inset(3.0), data, std::nullopt, false);
+    PlotFrame frame = draw_fv(canvas, canvas.bounds().inset(3.0), data, std::nullopt, FvAxes{});
     frame.store(out.extra, "fv");
     out.files = figure_files(canvas);
     out.summary = {{"points", data.points.size()}, {"series", data.series.size()}};

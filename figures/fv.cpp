@@ -56,13 +56,77 @@ FvData collect_fv(const pipeline::StageContext& ctx, const std::vector<SweepPoin
       label = std::string(n == 3 ? "three, " : "") + "\\Delta = " + number_text(k.delta) + "d";
       if (k.phi != defaults.phi) label += ", \\varphi = " + number_text(k.phi);
     }
-    out.series.push_back({label, style(index, n)});
+    out.series.push_back({label, style(index, n), n, pts.front().delta, pts.front().phi});
     for (auto& p : pts) {
       p.series = index;
       out.points.push_back(p);
     }
     ++index;
   }
+  return out;
+}
+
+Marker fv_series_marker(int n_intruder, double delta, double phi, const FvDefaults& defaults) {
+  Marker m;
+  m.filled = false;
+  m.size = 4.2;
+  m.line_width = 0.7;
+  if (n_intruder == 1) {
+    m.color = colors::black;
+    m.shape = MarkerShape::circle;
+    return m;
+  }
+  if (n_intruder == 3) {
+    m.color = colors::red;
+    m.shape = MarkerShape::square;
+    return m;
+  }
+  if (phi == defaults.phi) {
+    struct Style {
+      double delta;
+      MarkerShape shape;
+      Color color;
+    };
+    static const Style by_delta[] = {{12.0, MarkerShape::square, colors::blue},
+                                     {15.0, MarkerShape::circle, colors::red},
+                                     {20.0, MarkerShape::triangle_up, colors::green},
+                                     {30.0, MarkerShape::diamond, colors::orange}};
+    m.shape = MarkerShape::triangle_down;
+    m.color = colors::purple;
+    for (const auto& s : by_delta)
+      if (s.delta == delta) {
+        m.shape = s.shape;
+        m.color = s.color;
+      }
+    return m;
+  }
+  if (phi == 0.78) {
+    m.shape = MarkerShape::triangle_down;
+    m.color = colors::purple;
+  } else if (phi == 0.82) {
+    m.shape = MarkerShape::pentagon;
+    m.color = colors::sky;
+  } else {
+    m.shape = MarkerShape::diamond;
+    m.color = colors::black;
+  }
+  return m;
+}
+
+FvData fv_subset(const FvData& data, const std::function<bool(const FvSeries&)>& keep) {
+  FvData out;
+  std::vector<int> index(data.series.size(), -1);
+  for (std::size_t s = 0; s < data.series.size(); ++s)
+    if (keep(data.series[s])) {
+      index[s] = int(out.series.size());
+      out.series.push_back(data.series[s]);
+    }
+  for (FvPoint p : data.points)
+    if (p.series >= 0 && std::size_t(p.series) < index.size() &&
+        index[std::size_t(p.series)] >= 0) {
+      p.series = index[std::size_t(p.series)];
+      out.points.push_back(p);
+    }
   return out;
 }
 
@@ -129,8 +193,33 @@ double nice_ceiling(double v) {
 
 }  // namespace
 
+FvAxes fv_axes_for(const std::vector<const FvData*>& panels, const std::optional<FvCurve>& curve) {
+  double f_max = 0.0, f_min = INFINITY, v_max = 0.0;
+  for (const FvData* d : panels)
+    for (const auto& p : d->points) {
+      f_max = std::max(f_max, p.force);
+      f_min = std::min(f_min, p.force);
+      if (p.state != 0) v_max = std::max(v_max, p.v + p.v_error);
+    }
+  if (curve)
+    for (std::size_t i = 0; i < curve->F.size(); ++i)
+      if (curve->F[i] <= f_max * 1.05) v_max = std::max(v_max, curve->V[i]);
+  FvAxes a;
+  if (!(f_max > 0) || !std::isfinite(f_min)) return a;
+  // The forces' range with a margin of a tenth of it on each side, on the
+  // tick grid: no empty band between the axis origin and the data.
+  const double span = std::max(f_max - f_min, 0.1 * f_max);
+  const double step = nice_step(f_min - 0.1 * span, f_max + 0.1 * span, 5);
+  a.f_lo = std::floor((f_min - 0.1 * span) / step + 1e-9) * step;
+  a.f_hi = std::ceil((f_max + 0.1 * span) / step - 1e-9) * step;
+  if (a.f_lo < 0) a.f_lo = 0;
+  a.v_hi = v_max > 0 ? nice_ceiling(v_max * 1.08) : 0.01;
+  return a;
+}
+
 PlotFrame draw_fv(Canvas& canvas, const Rect& area, const FvData& data,
-                  const std::optional<FvCurve>& curve, bool log_axes) {
+                  const std::optional<FvCurve>& curve, const FvAxes& axes) {
+  const bool log_axes = axes.log;
   double f_max = 0.0, f_min = INFINITY, v_max = 0.0, v_min_pos = INFINITY;
   for (const auto& p : data.points) {
     f_max = std::max(f_max, p.force);
@@ -149,7 +238,17 @@ PlotFrame draw_fv(Canvas& canvas, const Rect& area, const FvData& data,
   if (!(f_max > 0)) f_max = 0.05;
   if (!(v_max > 0)) v_max = 0.01;
 
-  Panel p(canvas, area);
+  // A tag takes a strip above the panel.
+  Rect panel_area = area;
+  if (!axes.tag.empty()) {
+    const Rect box =
+        canvas.text({area.x0, area.y0}, axes.tag, TextStyle(8.0, HAlign::left, VAlign::top));
+    if (!axes.subtitle.empty())
+      canvas.text({box.x1 + 6.0, box.y1}, axes.subtitle,
+                  TextStyle(6.5, HAlign::left, VAlign::bottom));
+    panel_area.y0 += 10.0;
+  }
+  Panel p(canvas, panel_area);
   double x_lo, x_hi, y_lo, y_hi;
   if (log_axes) {
     x_lo = std::pow(10.0, std::floor(std::log10(f_min / 1.1) * 4) / 4);
@@ -159,14 +258,19 @@ PlotFrame draw_fv(Canvas& canvas, const Rect& area, const FvData& data,
     y_hi = std::pow(10.0, std::ceil(std::log10(v_max * 1.3) * 2) / 2);
     p.x_axis(x_lo, x_hi, Scale::log).y_axis(y_lo, y_hi, Scale::log);
   } else {
-    x_lo = 0.0;
-    x_hi = nice_ceiling(f_max * 1.04);
-    y_hi = nice_ceiling(v_max * 1.08);
+    const FvAxes fallback = fv_axes_for({&data}, curve);
+    x_lo = std::isfinite(axes.f_lo) ? axes.f_lo : fallback.f_lo;
+    x_hi = std::isfinite(axes.f_hi) ? axes.f_hi : fallback.f_hi;
+    if (!(x_hi > x_lo)) {
+      x_lo = 0.0;
+      x_hi = nice_ceiling(f_max * 1.04);
+    }
+    y_hi = std::isfinite(axes.v_hi) ? axes.v_hi : nice_ceiling(v_max * 1.08);
     y_lo = -0.04 * y_hi;
     p.x_axis(x_lo, x_hi).y_axis(y_lo, y_hi);
   }
   p.x_label("F^*_{drag}").y_label("V^*");
-  p.fit_into(area);
+  p.fit_into(panel_area);
 
   if (curve && !curve->F.empty()) {
     std::vector<double> cf, cv;
@@ -242,22 +346,25 @@ PlotFrame draw_fv(Canvas& canvas, const Rect& area, const FvData& data,
 
   std::vector<LegendEntry> legend;
   for (const auto& s : data.series) legend.push_back({s.label, s.marker, std::nullopt});
-  if (any_stuck) {
+  if (any_stuck && axes.state_keys) {
     Marker m;
     m.color = colors::gray;
     m.filled = true;
     if (log_axes) m.shape = MarkerShape::triangle_down;
-    legend.push_back({log_axes ? "stuck (V^* = 0)" : "stuck, drawn at V^* = 0", m, std::nullopt});
+    legend.push_back({log_axes ? "stuck (V^* = 0)" : "filled: stuck, at V^* = 0", m, std::nullopt});
   }
-  if (any_unsteady) {
+  if (any_unsteady && axes.state_keys) {
     Marker m;
     m.color = colors::gray;
     m.filled = true;
     m.size = 1.8;
-    legend.push_back({"dot: no steady V (still rising, or the run hit its time limit)", m, std::nullopt});
+    legend.push_back({"dot inside: no steady V", m, std::nullopt});
   }
-  if (curve && !curve->F.empty())
+  if (curve && !curve->F.empty()) {
     legend.push_back({curve->label, std::nullopt, Stroke(colors::black, 0.8)});
+    for (const auto& n : curve->notes) legend.push_back({n, std::nullopt, std::nullopt});
+  }
+  for (const auto& n : axes.notes) legend.push_back({n, std::nullopt, std::nullopt});
   p.legend(legend, Corner::top_left);
   return PlotFrame::of(p, canvas, log_axes, log_axes);
 }

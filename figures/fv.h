@@ -2,6 +2,7 @@
 // and Fig. A.1, and the single-intruder drag law of Eq. (4).
 #pragma once
 
+#include <cmath>
 #include <functional>
 #include <optional>
 #include <string>
@@ -28,6 +29,9 @@ struct FvPoint {
 struct FvSeries {
   std::string label;
   render::Marker marker;
+  int n_intruder = 2;
+  double delta = 0.0;  // d (NaN for one intruder)
+  double phi = 0.0;
 };
 
 // Reads every input (all `steady` sweep points) into points, grouped into
@@ -46,6 +50,19 @@ struct FvDefaults {
 FvData collect_fv(const pipeline::StageContext& ctx, const std::vector<SweepPoint>& inputs,
                   const FvDefaults& defaults,
                   const std::function<render::Marker(int index, int n_intruder)>& style);
+
+// The marker of a series, fixed by what the series is (not by its position),
+// so that one series looks the same in Figs. 2 and A.1 and in every profile:
+// one intruder black circle; two intruders at the base phi by Delta (12 d
+// blue square, 15 d vermillion circle, 20 d green triangle, 30 d orange
+// diamond, others purple down-triangle); at Delta = 20 d another phi (0.78
+// purple down-triangle, 0.82 sky-blue pentagon, others black diamond); three
+// intruders vermillion square.
+render::Marker fv_series_marker(int n_intruder, double delta, double phi,
+                                const FvDefaults& defaults);
+
+// The points and series for which keep(series) holds, renumbered in order.
+FvData fv_subset(const FvData& data, const std::function<bool(const FvSeries&)>& keep);
 
 // The table of Fig. 2 / A.1 (columns series, N_intruder, Delta, phi, F_drag,
 // V, V_error, state, stuck, V_plotted).
@@ -67,6 +84,7 @@ double restitution(double k, double eta, double m_eff);
 struct FvCurve {
   std::vector<double> F, V;
   std::string label;
+  std::vector<std::string> notes;  // text lines under its legend entry
 };
 // Eq. (4) from F_Y to f_max.
 FvCurve drag_law_curve(const DragLaw& law, double F_Y, double f_max, int n = 200);
@@ -75,7 +93,18 @@ FvCurve drag_law_curve(const DragLaw& law, double F_Y, double f_max, int n = 200
 // moving and creeping runs, filled markers at V = 0 for stuck runs (on log
 // axes: filled down triangles on the bottom edge), the optional curve, axes
 // and legend.
+struct FvAxes {
+  bool log = false;
+  double f_lo = NAN, f_hi = NAN;   // force range; NaN: from the data, without an empty band
+  double v_hi = NAN;               // linear: top of the V axis; NaN: from the data
+  std::string tag;                 // panel tag, e.g. "(a)", drawn at the top left
+  std::string subtitle;            // smaller text right of the tag
+  bool state_keys = true;          // legend entries for the stuck and not-steady markings
+  std::vector<std::string> notes;  // text lines at the end of the legend
+};
 PlotFrame draw_fv(render::Canvas& canvas, const render::Rect& area, const FvData& data,
-                  const std::optional<FvCurve>& curve, bool log_axes);
+                  const std::optional<FvCurve>& curve, const FvAxes& axes);
+// The force range and V range draw_fv would choose for `data` (linear axes).
+FvAxes fv_axes_for(const std::vector<const FvData*>& panels, const std::optional<FvCurve>& curve);
 
 }  // namespace granudrag::figures

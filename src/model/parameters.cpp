@@ -177,7 +177,8 @@ io::Schema build() {
   s.add(real("figures.width", 3.4, "in", open_closed(0.0, 20.0),
              "figure width: the paper's column"));
   s.add(real("fig1.height", 3.2, "in", open_closed(0.0, 20.0), "Fig. 1 height (width follows the box)"));
-  s.add(real("fig2.height", 2.6, "in", open_closed(0.0, 20.0), "Fig. 2 height"));
+  s.add(real("fig2.height", 4.8, "in", open_closed(0.0, 20.0),
+             "Fig. 2 height (two panels stacked: spacing, then packing fraction)"));
   s.add(choice("fig2.axes", "linear", {"linear", "log"},
                "Fig. 2 axes; log shows stuck points (V = 0) as triangles on the bottom edge"));
   s.add(choice("fig2.eq4_mass", "small", {"small", "mean"},

@@ -41,6 +41,15 @@ std::vector<Vec2> marker_shape(MarkerShape s, Vec2 c, double r) {
       }
       break;
     }
+    case MarkerShape::pentagon: {
+      // Circumradius of a regular pentagon of the circle's area, point up.
+      const double R = r * std::sqrt(2.0 * M_PI / (5.0 * std::sin(2.0 * M_PI / 5.0)));
+      for (int k = 0; k < 5; ++k) {
+        const double a = M_PI / 2.0 + k * 2.0 * M_PI / 5.0;
+        p.push_back({c.x + R * std::cos(a), c.y - R * std::sin(a)});
+      }
+      break;
+    }
     case MarkerShape::circle:
       break;
   }

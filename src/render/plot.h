@@ -29,7 +29,7 @@ namespace granudrag::render {
 
 enum class Scale { linear, log };
 
-enum class MarkerShape { circle, square, triangle_up, triangle_down, diamond };
+enum class MarkerShape { circle, square, triangle_up, triangle_down, diamond, pentagon };
 
 struct Marker {
   MarkerShape shape = MarkerShape::circle;

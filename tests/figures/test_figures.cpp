@@ -34,7 +34,7 @@ experiments:
       scene:
         N_intruder: 1
     grid:
-      drag.force: [0.04]
+      drag.force: SINGLE
   fig4_yield:
     target: yield
     fixed:
@@ -44,9 +44,11 @@ experiments:
       bottom.mu_b: [0.2, 0.1]
 )";
 
-io::Config config(double dpi = 300) {
+// single: the single intruder's forces (stuck at 0.02, moving at 0.04).
+io::Config config(double dpi = 300, const std::string& single = "[0.04, 0.02]") {
   std::string text = kConfig;
   text.replace(text.find("DPI"), 3, std::to_string(int(dpi)));
+  text.replace(text.find("SINGLE"), 6, single);
   return io::parse_config(text, "test.yaml", model::paper_schema());
 }
 
@@ -99,7 +101,8 @@ pipeline::StageResult run_stage(const pipeline::Stage& stage, const io::Config& 
 io::ArtifactData fig2_input(const std::string& name) {
   ParsedPoint p = parse_point_name(name);
   const double F = p.get("drag.force", 0), Delta = p.get("scene.Delta", 20);
-  if (p.get("scene.N_intruder", 2) == 1) return steady(F, 0.020, 0.001, "moving");
+  if (p.get("scene.N_intruder", 2) == 1)
+    return F < 0.03 ? steady(F, 0.0, 0.0, "stuck") : steady(F, 0.020, 0.001, "moving");
   if (Delta == 15)
     return F < 0.03 ? steady(F, 1e-4, 5e-5, "stuck") : steady(F, 0.010, 0.001, "moving");
   return F < 0.03 ? steady(F, 0.002, 0.0015, "creeping") : steady(F, 0.012, 0.001, "moving");
@@ -141,33 +144,33 @@ TEST(Figures, RegisteredWithTheirOwnStyleKeys) {
 TEST(Figures, Fig2InputsAreEveryPointOfItsExperiments) {
   const io::Config cfg = config();
   auto in = fig2_stage().inputs(cfg);
-  ASSERT_EQ(in.size(), 5u);  // 2 x 2 fig2_delta + 1 fig2_single; fig2_phi absent
+  ASSERT_EQ(in.size(), 6u);  // 2 x 2 fig2_delta + 2 fig2_single; fig2_phi absent
   for (const auto& i : in) EXPECT_EQ(i.stage, "steady");
   ParsedPoint p = parse_point_name(in.back().name);
   EXPECT_EQ(p.experiment, "fig2_single");
   EXPECT_EQ(p.get("scene.N_intruder", 0), 1.0);
-  EXPECT_EQ(p.get("drag.force", 0), 0.04);
+  EXPECT_EQ(p.get("drag.force", 0), 0.02);
 }
 
 TEST(Figures, Fig2TableOrdersSeriesFlagsStuckAndFitsEq4) {
   const io::Config cfg = config();
   pipeline::StageResult r = run_stage(fig2_stage(), cfg, fig2_input);
   Table t = Table::load(r.data);
-  ASSERT_EQ(t.rows(), 5u);
+  ASSERT_EQ(t.rows(), 6u);
   const auto& series = t["series"].values;
   const auto& delta = t["Delta"].values;
   const auto& F = t["F_drag"].values;
   // Series: Delta = 15d, Delta = 20d (ascending although the grid lists 20
   // first), then one intruder; forces ascending within a series.
-  EXPECT_EQ(series, (std::vector<double>{0, 0, 1, 1, 2}));
+  EXPECT_EQ(series, (std::vector<double>{0, 0, 1, 1, 2, 2}));
   EXPECT_EQ(delta[0], 15.0);
   EXPECT_EQ(delta[2], 20.0);
   EXPECT_TRUE(std::isnan(delta[4]));
-  EXPECT_EQ(F, (std::vector<double>{0.02, 0.04, 0.02, 0.04, 0.04}));
-  EXPECT_EQ(t["N_intruder"].values[4], 1.0);
+  EXPECT_EQ(F, (std::vector<double>{0.02, 0.04, 0.02, 0.04, 0.02, 0.04}));
+  EXPECT_EQ(t["N_intruder"].values[5], 1.0);
   // The stuck run keeps its measured V in the table but is drawn at 0.
-  EXPECT_EQ(t["stuck"].values, (std::vector<double>{1, 0, 0, 0, 0}));
-  EXPECT_EQ(t["state"].values, (std::vector<double>{0, 2, 1, 2, 2}));
+  EXPECT_EQ(t["stuck"].values, (std::vector<double>{1, 0, 0, 0, 1, 0}));
+  EXPECT_EQ(t["state"].values, (std::vector<double>{0, 2, 1, 2, 0, 2}));
   EXPECT_DOUBLE_EQ(t["V"].values[0], 1e-4);
   EXPECT_EQ(t["V_plotted"].values[0], 0.0);
   EXPECT_DOUBLE_EQ(t["V_plotted"].values[2], 0.002);
@@ -176,13 +179,14 @@ TEST(Figures, Fig2TableOrdersSeriesFlagsStuckAndFitsEq4) {
   EXPECT_EQ(r.data.dataset("table/V_error").unit, "d/sqrt(m/k_n)");
 
   // Eq. (4): c = (2/pi) phi Mm/(M+m) (D+d)/d^2 (14/9)(1 + e), e = exp(-pi)
-  // for k_n = eta_n = 1 and a small-small pair; F_Y from the one moving
-  // single-intruder point (F = 0.04, V = 0.02).
+  // for k_n = eta_n = 1 and a small-small pair; F_Y the midpoint of the
+  // single intruder's bracket (0.02 stuck, 0.04 moving].
   const double e = std::exp(-M_PI);
   const double c = 2.0 / M_PI * 0.8 * (100.0 / 101.0) * 11.0 * (14.0 / 9.0) * (1.0 + e);
   EXPECT_NEAR(r.data.scalar("eq4/e_n"), 0.0432, 1e-4);
   EXPECT_NEAR(r.data.scalar("eq4/coefficient"), c, 1e-12 * c);
-  EXPECT_NEAR(r.data.scalar("eq4/F_Y"), 0.04 - c * 0.02 * 0.02, 1e-15);
+  EXPECT_DOUBLE_EQ(r.data.scalar("eq4/F_Y"), 0.03);
+  EXPECT_EQ(r.data.attribute("eq4_F_Y_source"), "single intruder's bracket (0.02, 0.04]");
   const auto& lf = r.data.f64("eq4/F_drag");
   const auto& lv = r.data.f64("eq4/V");
   EXPECT_DOUBLE_EQ(lv.front(), 0.0);
@@ -194,7 +198,7 @@ TEST(Figures, Fig2TableOrdersSeriesFlagsStuckAndFitsEq4) {
   EXPECT_EQ(text.substr(0, text.find('\n')),
             "series,N_intruder,Delta [d],phi,F_drag [k_n d],V [d/sqrt(m/k_n)],"
             "V_error [d/sqrt(m/k_n)],state,stuck,V_plotted [d/sqrt(m/k_n)],steady,max_time");
-  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 6);
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 7);
   EXPECT_NE(text.find("2,1,nan,0.8,0.04,0.02,0.001,2,0,0.02,1,0\n"), std::string::npos);
   // Every stuck row is flagged not steady and not ended on max_time; creeping rows ended on it.
   for (std::size_t i = 0; i < t["state"].values.size(); ++i) {
@@ -208,6 +212,17 @@ TEST(Figures, Fig2TableOrdersSeriesFlagsStuckAndFitsEq4) {
   }
 }
 
+// Without a stuck-to-moving bracket of the single intruder there is no F_Y
+// to draw Eq. (4) with: no line, rather than a fitted F_Y that the points it
+// is judged by would set.
+TEST(Figures, Fig2DrawsNoEq4LineWithoutABracket) {
+  const io::Config cfg = config(300, "[0.04]");
+  pipeline::StageResult r = run_stage(fig2_stage(), cfg, fig2_input);
+  EXPECT_TRUE(std::isnan(r.data.scalar("eq4/F_Y")));
+  EXPECT_FALSE(r.data.has("eq4/F_drag"));
+  EXPECT_NE(r.data.attribute("eq4_F_Y_source").find("no line drawn"), std::string::npos);
+}
+
 TEST(Figures, Fig2PngHasItsSizeIsDeterministicAndShowsTheMarkers) {
   const io::Config cfg = config();
   pipeline::StageResult a = run_stage(fig2_stage(), cfg, fig2_input);
@@ -215,16 +230,21 @@ TEST(Figures, Fig2PngHasItsSizeIsDeterministicAndShowsTheMarkers) {
   EXPECT_EQ(a.data.bytes("png"), b.data.bytes("png"));
   EXPECT_EQ(a.data.bytes("csv"), b.data.bytes("csv"));
   render::Image im = render::decode_png(a.data.bytes("png"));
-  EXPECT_EQ(im.width, 1020);  // 3.4 in x 300 dpi
-  EXPECT_EQ(im.height, 780);  // 2.6 in x 300 dpi
+  EXPECT_EQ(im.width, 1020);   // 3.4 in x 300 dpi
+  EXPECT_EQ(im.height, 1440);  // 4.8 in x 300 dpi
   PlotFrame f = PlotFrame::load(a.data, "fv");
-  // Delta = 15d series: colour 0 (blue). Moving point: open square whose
-  // outline lies within the marker's half size (4.2 pt = 17.5 px).
-  EXPECT_LT(nearest_color(im, f.pixel(0.04, 0.010), 9, render::colors::series(0)), 40.0);
-  // Its stuck point: a filled square at V = 0, blue at its very centre.
-  EXPECT_LT(nearest_color(im, f.pixel(0.02, 0.0), 1, render::colors::series(0)), 40.0);
-  // Delta = 20d (colour 1) at (0.04, 0.012); one intruder (black) at (0.04, 0.02).
-  EXPECT_LT(nearest_color(im, f.pixel(0.04, 0.012), 9, render::colors::series(1)), 40.0);
+  // The force axis spans the data with a margin, not from 0.
+  EXPECT_GT(f.x_lo, 0.01);
+  EXPECT_LT(f.x_lo, 0.02);
+  // Delta = 15d series: vermillion circles (its style in every profile).
+  // Moving point: an open circle whose outline lies within the marker's half
+  // size (4.2 pt = 17.5 px).
+  EXPECT_LT(nearest_color(im, f.pixel(0.04, 0.010), 9, render::colors::red), 40.0);
+  // Its stuck point: a filled circle at V = 0, beside the single intruder's
+  // (both stuck at 0.02, spread by 0.7% of the axis).
+  EXPECT_LT(nearest_color(im, f.pixel(0.02, 0.0), 5, render::colors::red), 40.0);
+  // Delta = 20d (green triangles) at (0.04, 0.012); one intruder (black) at (0.04, 0.02).
+  EXPECT_LT(nearest_color(im, f.pixel(0.04, 0.012), 9, render::colors::green), 40.0);
   EXPECT_LT(nearest_color(im, f.pixel(0.04, 0.020), 9, render::colors::black), 40.0);
   // Empty data area stays white.
   EXPECT_LT(nearest_color(im, f.pixel(0.03, 0.009), 0, render::colors::white), 1.0);
