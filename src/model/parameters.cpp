@@ -194,7 +194,8 @@ io::Schema build() {
              "Fig. 3 line width of the largest displacement (99th percentile), width ~ length"));
   s.add(real("fig3.half_height", 30.0, "d", positive(),
              "Fig. 3 panels show |y| <= this (the whole box width in x)"));
-  s.add(real("fig4.height", 2.4, "in", open_closed(0.0, 20.0), "Fig. 4 height"));
+  s.add(real("fig4.height", 4.4, "in", open_closed(0.0, 20.0),
+             "Fig. 4 height (two panels: F_Y, then F_Y / (mu_b m g))"));
   s.add(real("figA1.height", 2.4, "in", open_closed(0.0, 20.0), "Fig. A.1 height"));
   // --- figures 5-9 (the stresses of the first stress_fields point; sigma* = sigma/(F_drag/(pi d)))
   s.add(real("fig5.height", 2.6, "in", open_closed(0.0, 20.0), "Fig. 5 height"));

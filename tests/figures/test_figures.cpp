@@ -270,18 +270,25 @@ TEST(Figures, Fig4TableFitAndDpi) {
 
   render::Image im = render::decode_png(r.data.bytes("png"));
   EXPECT_EQ(im.width, 1020);
-  EXPECT_EQ(im.height, 720);
+  EXPECT_EQ(im.height, 1320);  // 4.4 in: F_Y, then the ratio
   PlotFrame f = PlotFrame::load(r.data, "fy");
   EXPECT_LT(nearest_color(im, f.pixel(0.2, 0.019), 10, render::colors::blue), 40.0);
   EXPECT_LT(nearest_color(im, f.pixel(0.1, 0.00975), 10, render::colors::blue), 40.0);
   // The dashed paper line passes through 9.2e2 mu_b g; our fit (vermilion) through slope mu_b g.
   EXPECT_LT(nearest_color(im, f.pixel(0.15, slope * 0.15 * g), 3, render::colors::red), 60.0);
+  // (b): the ratio 0.019 / (0.2 g) = 950 with its bracket's ends 900 and 1000
+  // (caps in blue), the fit's slope as a level line.
+  PlotFrame q = PlotFrame::load(r.data, "ratio");
+  EXPECT_LT(nearest_color(im, q.pixel(0.2, 950.0), 10, render::colors::blue), 40.0);
+  EXPECT_LT(nearest_color(im, q.pixel(0.2, 1000.0), 2, render::colors::blue), 60.0);
+  EXPECT_LT(nearest_color(im, q.pixel(0.2, 900.0), 2, render::colors::blue), 60.0);
+  EXPECT_LT(nearest_color(im, q.pixel(0.15, slope), 3, render::colors::red), 60.0);
 
   // Half the dpi: half the pixels, same layout in points.
   pipeline::StageResult h = run_stage(fig4_stage(), config(150), make);
   render::Image hi = render::decode_png(h.data.bytes("png"));
   EXPECT_EQ(hi.width, 510);
-  EXPECT_EQ(hi.height, 360);
+  EXPECT_EQ(hi.height, 660);
   EXPECT_EQ(h.data.bytes("csv"), r.data.bytes("csv"));
 }
 
