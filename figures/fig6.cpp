@@ -6,8 +6,11 @@
 // Inputs: the `fit` artifact of the first stress_fields point (X, X_err) and
 // the `stress` artifact at that point (F_drag). Drawn as |x_i|/(F_drag/(pi d)),
 // so that the two-term function of Sec. 4 (E = -F/(pi d), B1 = F/(pi d)) is
-// at 1; bars +-1 standard error over seeds (X_err; a bar reaching below the
-// axis is cut at its bottom). Ticks at the first index of each group
+// at 1; bars +-1 standard error over seeds (X_err). A coefficient within two
+// standard errors of zero has no meaningful sign: it is drawn as a grey
+// down-triangle at its upper bound |x_i| + 2 sigma instead of a circle with a
+// bar down to the axis. The log axis ends a little above the largest value
+// (room for the group names), not at the next decade. Ticks at the first index of each group
 // (1 = E, 5 = A1, 13 = A'1, 21 = B1, 29 = B'2, and 35), thin grey lines
 // between the groups, the groups named along the top, E and B1 labelled.
 #include <cmath>
@@ -45,7 +48,7 @@ class Fig6Stage final : public StressFigureStage {
  public:
   Fig6Stage() : StressFigureStage(kNeedFit | kNeedStress) {}
   std::string name() const override { return "fig6"; }
-  int version() const override { return 2; }
+  int version() const override { return 4; }
   std::string description() const override {
     return "Fig. 6: |x_i| of the fitted Airy coefficients, open positive, filled negative";
   }
@@ -72,12 +75,17 @@ class Fig6Stage final : public StressFigureStage {
     t.add("abs_x_star", "1", "|x_i| / (F_drag/(pi d)), the plotted value");
     t.add("x_star_err", "1", "x_err / (F_drag/(pi d))");
     t.add("negative", "1", "1 where x_i < 0 (filled circle), 0 where x_i >= 0 (open circle)");
+    t.add("significant", "1",
+          "1 where |x_i| >= 2 x_err (drawn by sign), 0: within 2 sigma of zero (grey upper bound)");
+    t.add("drawn_at", "1", "the plotted value: |x_i*|, or |x_i*| + 2 x_err* where not significant");
     std::string names;
     for (int i = 1; i <= kUnknowns; ++i) {
       const Coefficient c = coefficient(i);
       const double x = X[i - 1], e = X_err.at(i - 1);
+      const bool significant = !(e > 0) || std::abs(x) >= 2.0 * e;
       t.row({double(i), double(c.group), double(c.n), x, e, x / unit, std::abs(x) / unit, e / unit,
-             x < 0 ? 1.0 : 0.0});
+             x < 0 ? 1.0 : 0.0, significant ? 1.0 : 0.0,
+             (significant ? std::abs(x) : std::abs(x) + 2.0 * e) / unit});
       names += (i > 1 ? "," : "") + c.markup;
     }
     out.extra.set_attribute("coefficient_names", names);
@@ -86,23 +94,26 @@ class Fig6Stage final : public StressFigureStage {
 
     // Log range over decades covering every nonzero |x_i*|.
     const auto& ax = t["abs_x_star"].values;
+    const auto& drawn = t["drawn_at"].values;
+    const auto& sig = t["significant"].values;
     double amin = INFINITY, amax = 0.0;
     for (int k = 0; k < kUnknowns; ++k) {
-      const double top = ax[k] + t["x_star_err"].values[k];
-      if (ax[k] > 0) amin = std::min(amin, ax[k]);
+      const double top = sig[k] != 0 ? ax[k] + t["x_star_err"].values[k] : drawn[k];
+      if (drawn[k] > 0)
+        amin = std::min(amin, sig[k] != 0 ? ax[k] - t["x_star_err"].values[k] : drawn[k]);
       amax = std::max(amax, top);
     }
     if (!(amax > 0)) amax = 1.0;
-    if (!std::isfinite(amin)) amin = amax * 1e-3;
+    if (!(amin > 0) || !std::isfinite(amin)) amin = amax * 1e-3;
     const double y_lo = std::pow(10.0, std::floor(std::log10(amin) - 0.3));
-    const double y_hi = std::pow(10.0, std::ceil(std::log10(amax) + 0.45));  // room for labels
+    const double y_hi = amax * std::pow(10.0, 0.75);  // room for the group names, no empty decade
 
     Canvas canvas(page.width_in, ctx.real("fig6.height"), page.dpi);
     Panel p(canvas, canvas.bounds());
     p.x_axis(0.0, 36.0).y_axis(y_lo, y_hi, Scale::log);
     std::vector<Tick> xt;
     for (int i : {1, 5, 13, 21, 29, 35}) xt.push_back({double(i), std::to_string(i), true});
-    p.x_ticks(xt).x_label("i").y_label("|x_i|\\,/\\,(F_{drag}/\\pi d)");
+    p.x_ticks(xt).x_label("i").y_label("|x_i|\\,/\\,(F_{drag}/(\\pi d))");
     if (std::log10(y_hi / y_lo) > 8) p.y_tick_target(4);
     p.fit_into(canvas.bounds().inset(3.0));
     // Group separators and names.
@@ -129,9 +140,18 @@ class Fig6Stage final : public StressFigureStage {
     open.color = filled.color = colors::blue;
     open.filled = false;
     filled.filled = true;
-    std::vector<double> px, py, nx, ny, bx, blo, bhi;
+    Marker bound = filled;
+    bound.shape = MarkerShape::triangle_down;
+    bound.color = colors::gray;
+    bound.size = 3.4;
+    std::vector<double> px, py, nx, ny, bx, blo, bhi, ux, uy;
     for (int k = 0; k < kUnknowns; ++k) {
       const double i = double(k + 1), a = ax[k], e = t["x_star_err"].values[k];
+      if (sig[k] == 0) {  // sign not resolved: an upper bound
+        ux.push_back(i);
+        uy.push_back(drawn[k]);
+        continue;
+      }
       if (!(a > 0)) continue;
       if (e > 0) {
         bx.push_back(i);
@@ -148,6 +168,7 @@ class Fig6Stage final : public StressFigureStage {
     p.error_bars(bx, blo, bhi, eb);
     p.markers(px, py, open);
     p.markers(nx, ny, filled);
+    p.markers(ux, uy, bound);
     // Labels beside x1 = E and x21 = B1.
     TextStyle ls(7.0, HAlign::left, VAlign::middle);
     for (int k : {0, 20}) {
@@ -156,8 +177,11 @@ class Fig6Stage final : public StressFigureStage {
       canvas.text({at.x + 3.5, at.y}, k == 0 ? "E" : "B_1", ls);
     }
     p.draw_axes();
-    p.legend({{"x_i > 0", open, std::nullopt}, {"x_i < 0", filled, std::nullopt}},
-             Corner::bottom_left);
+    std::vector<LegendEntry> legend = {{"x_i > 0", open, std::nullopt},
+                                       {"x_i < 0", filled, std::nullopt}};
+    if (!ux.empty())
+      legend.push_back({"|x_i| < 2\\sigma: bound |x_i| + 2\\sigma", bound, std::nullopt});
+    p.legend(legend, Corner::bottom_left);
     PlotFrame::of(p, canvas, false, true).store(out.extra, "spectrum");
     out.files = figure_files(canvas);
     out.summary = {{"E_star", X[0] / unit}, {"B1_star", X[20] / unit}};

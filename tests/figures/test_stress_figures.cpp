@@ -129,7 +129,8 @@ io::ArtifactData fit_artifact() {
   std::vector<double> X, E;
   for (int i = 1; i <= 35; ++i) {
     X.push_back(x_star(i) * kUnit);
-    E.push_back(0.1 * std::abs(x_star(i)) * kUnit);
+    // x7 is within 2 sigma of zero (error 0.8 |x7|): its sign is not resolved.
+    E.push_back((i == 7 ? 0.8 : 0.1) * std::abs(x_star(i)) * kUnit);
   }
   d.put("X", X, "k_n d", "");
   d.put("X_err", E, "k_n d", "");
@@ -245,6 +246,9 @@ TEST(StressFigures, Fig6OrdersX1ToX35AndFlagsSigns) {
     EXPECT_NEAR(t["x_star"].values[k], x_star(i), 1e-12 * std::abs(x_star(i)));
     EXPECT_NEAR(t["abs_x_star"].values[k], std::abs(x_star(i)), 1e-12 * std::abs(x_star(i)));
     EXPECT_EQ(t["negative"].values[k], x_star(i) < 0 ? 1.0 : 0.0) << i;
+    EXPECT_EQ(t["significant"].values[k], i == 7 ? 0.0 : 1.0) << i;
+    const double bound = std::abs(x_star(i)) * (i == 7 ? 1.0 + 2 * 0.8 : 1.0);
+    EXPECT_NEAR(t["drawn_at"].values[k], bound, 1e-12 * bound) << i;
   }
   EXPECT_EQ(t["group"].values[0], 0.0);
   EXPECT_EQ(t["group"].values[20], 3.0);  // x21 = B1
