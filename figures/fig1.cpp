@@ -6,8 +6,8 @@
 // frame's left and right edges are drawn again on the other side.
 #include <cmath>
 
-#include "figures/figures.h"
 #include "figures/figure_stage.h"
+#include "figures/figures.h"
 
 namespace granudrag::figures {
 
@@ -24,7 +24,7 @@ const Color kEdge = Color::hex(0x2b2b2b);
 class Fig1Stage final : public FigureStage {
  public:
   std::string name() const override { return "fig1"; }
-  int version() const override { return 2; }
+  int version() const override { return 3; }
   std::string description() const override {
     return "Fig. 1: snapshot of the set-up (disks by size, walls, intruders, F_drag)";
   }
@@ -55,7 +55,10 @@ class Fig1Stage final : public FigureStage {
     std::vector<Vec2> intruder_centres;
     const double edge_w = 0.12;
     for (std::size_t i = 0; i < x.size(); ++i) {
-      Color fill = kind[i] == 1 ? kWall : kind[i] == 2 ? kIntruder : species[i] == 0 ? kSmall : kLarge;
+      Color fill = kind[i] == 1      ? kWall
+                   : kind[i] == 2    ? kIntruder
+                   : species[i] == 0 ? kSmall
+                                     : kLarge;
       for (double shift : {0.0, -lx, lx}) {
         const double cx = x[i] + shift;
         if (shift != 0.0 && std::abs(cx) > lx / 2 + r[i]) continue;
@@ -124,8 +127,8 @@ class Fig1Stage final : public FigureStage {
       std::string text;
     };
     const double s = p.x_scale();
-    const std::vector<Item> items = {{kSmall, 0.5 * s, "d"},
-                                     {kLarge, 0.7 * s, "1.4d"},
+    const std::vector<Item> items = {{kSmall, 0.5 * s, "small (d)"},
+                                     {kLarge, 0.7 * s, "large (1.4d)"},
                                      {kWall, 0.5 * s, "wall"},
                                      {kIntruder, 3.0, "intruder"}};
     for (const auto& it : items) {
@@ -135,6 +138,32 @@ class Fig1Stage final : public FigureStage {
       Rect b = c.text({lx0 + 9.0, ly0}, it.text, tt);
       right = std::max(right, b.x1);
       ly0 += 11.0;
+    }
+    // Gravity points into the page (the bed lies on the bottom plate): the
+    // usual circled cross. x is periodic: a double arrow.
+    TextStyle tt(7.0, HAlign::left, VAlign::middle);
+    tt.font = f;
+    ly0 += 4.0;
+    {
+      const Vec2 g{lx0 + 3.0, ly0};
+      const double rg = 3.0, k = rg * 0.7071;
+      c.disk(g, rg, colors::white, colors::black, 0.5);
+      c.line({g.x - k, g.y - k}, {g.x + k, g.y + k}, Stroke(colors::black, 0.5));
+      c.line({g.x - k, g.y + k}, {g.x + k, g.y - k}, Stroke(colors::black, 0.5));
+      right = std::max(right, c.text({lx0 + 9.0, ly0}, "g, into", tt).x1);
+      right = std::max(right, c.text({lx0 + 9.0, ly0 + 8.0}, "the page", tt).x1);
+    }
+    ly0 += 22.0;
+    {
+      ArrowStyle pa;
+      pa.width = 0.6;
+      pa.head_length = 2.5;
+      pa.head_width = 2.2;
+      const Vec2 m{lx0 + 3.5, ly0};
+      c.arrow(m, {m.x - 4.5, m.y}, pa);
+      c.arrow(m, {m.x + 4.5, m.y}, pa);
+      right = std::max(right, c.text({lx0 + 11.0, ly0}, "x periodic", tt).x1);
+      right = std::max(right, c.text({lx0 + 11.0, ly0 + 8.0}, "(walls: y)", tt).x1);
     }
     return {axes.x1, right, axes.y1};
   }
@@ -159,8 +188,8 @@ class Fig1Stage final : public FigureStage {
     t.add("species", "1", "0 small, 1 large, 2 intruder");
     const auto& x = eq.f64("state/x");
     for (std::size_t i = 0; i < x.size(); ++i)
-      t.row({x[i], eq.f64("state/y")[i], eq.f64("state/radius")[i],
-             double(eq.i64("state/kind")[i]), double(eq.i64("state/species")[i])});
+      t.row({x[i], eq.f64("state/y")[i], eq.f64("state/radius")[i], double(eq.i64("state/kind")[i]),
+             double(eq.i64("state/species")[i])});
     out.files = figure_files(canvas);
     out.summary = {{"particles", x.size()}};
     return out;

@@ -8,7 +8,8 @@
 // tt from the bulk field 0.5 d outside over its material fraction) and the
 // `fit` artifact at that point (the order-8 Fourier coefficients
 // fourier/{rr,rt,tt}_{c,s} the Airy fit used). Marks: the node values with
-// +-1 standard error bars (none for one seed); lines: the series
+// +-1 standard error bars (none for one seed), every other node so the
+// lines stay visible (the table has every node); lines, drawn on top: the series
 // c_0/2 + sum_n (c_n cos n vartheta + s_n sin n vartheta) on a fine grid.
 // vartheta = 0 is the outer pole of the upper intruder (the point farthest
 // from the other intruder), +-pi the inner one, vartheta > 0 the front (+x).
@@ -39,7 +40,7 @@ class Fig5Stage final : public StressFigureStage {
  public:
   Fig5Stage() : StressFigureStage(kNeedFit | kNeedStress) {}
   std::string name() const override { return "fig5"; }
-  int version() const override { return 3; }
+  int version() const override { return 4; }
   std::string description() const override {
     return "Fig. 5: surface stresses of the upper intruder against vartheta with their order-8 "
            "Fourier series";
@@ -122,31 +123,35 @@ class Fig5Stage final : public StressFigureStage {
     static const MarkerShape shapes[3] = {MarkerShape::circle, MarkerShape::square,
                                           MarkerShape::triangle_up};
     std::vector<LegendEntry> legend;
+    // Every other node is marked; the lines go on top of all the marks.
+    std::vector<double> theta_marked;
+    for (std::size_t k = 0; k < K; k += 2) theta_marked.push_back(theta[k]);
     for (int q = 0; q < 3; ++q) {
       const Color col = colors::series(q);
       const Stroke line(col, 0.8);
-      p.line(lt, lv[q], line);
       Marker m;
       m.shape = shapes[q];
       m.filled = false;
       m.size = 3.0;
       m.line_width = 0.6;
       m.color = col;
-      std::vector<double> blo(K), bhi(K);
+      std::vector<double> vm, blo, bhi;
       bool bars = false;
-      for (std::size_t k = 0; k < K; ++k) {
-        blo[k] = v[q][k] - e[q][k];
-        bhi[k] = v[q][k] + e[q][k];
+      for (std::size_t k = 0; k < K; k += 2) {
+        vm.push_back(v[q][k]);
+        blo.push_back(v[q][k] - e[q][k]);
+        bhi.push_back(v[q][k] + e[q][k]);
         bars = bars || e[q][k] > 0;
       }
       ErrorBarStyle eb;
       eb.color = col;
       eb.width = 0.5;
       eb.cap = 1.5;
-      if (bars) p.error_bars(theta, blo, bhi, eb);
-      p.markers(theta, v[q], m);
+      if (bars) p.error_bars(theta_marked, blo, bhi, eb);
+      p.markers(theta_marked, vm, m);
       legend.push_back({kLabel[q], m, line});
     }
+    for (int q = 0; q < 3; ++q) p.line(lt, lv[q], Stroke(colors::series(q), 0.8));
     p.draw_axes();
     LegendStyle ls;
     ls.row_gap = 3.0;
@@ -154,8 +159,13 @@ class Fig5Stage final : public StressFigureStage {
     TextStyle note(6.5, HAlign::left, VAlign::top);
     note.color = Color::hex(0x555555);
     const Rect fr = p.frame();
-    const Rect n1 = canvas.text({fr.x0 + 4.0, fr.y0 + 4.0}, "marks: simulation", note);
-    canvas.text({fr.x0 + 4.0, n1.y1 + 1.0}, "lines: Fourier series, n \\leq 8", note);
+    double y = fr.y0 + 4.0;
+    for (const char* line :
+         {"marks: simulation (every other node, \\pm1 s.e.)", "lines: Fourier series, n \\leq 8",
+          "\\sigma_{\\varrho\\varrho}, \\sigma_{\\varrho\\vartheta}: contact tractions; "
+          "\\sigma_{\\vartheta\\vartheta}: bulk, 0.5d out",
+          "\\vartheta = 0: outer pole, \\pm\\pi: inner; \\vartheta > 0: front"})
+      y = canvas.text({fr.x0 + 4.0, y}, line, note).y1 + 1.0;
     PlotFrame::of(p, canvas, false, false).store(out.extra, "surface");
     out.files = figure_files(canvas);
     out.summary = {{"points", K}, {"sigma_unit", unit}};
