@@ -28,7 +28,7 @@ class Fig7Stage final : public StressFigureStage {
  public:
   Fig7Stage() : StressFigureStage(kNeedFit | kNeedStress) {}
   std::string name() const override { return "fig7"; }
-  int version() const override { return 2; }
+  int version() const override { return 4; }
   std::string description() const override {
     return "Fig. 7: sigma_xx and sigma_xy of the simulation and of the fitted Airy function";
   }
@@ -77,12 +77,12 @@ class Fig7Stage final : public StressFigureStage {
     spec.D = D;
     spec.column_titles = {"simulation", "Airy function"};
     spec.rows.push_back(
-        {{{sim_xx, levels_xx, "(a)", "xx_sim"}, {airy_xx, levels_xx, "", "xx_airy"}},
+        {{{sim_xx, levels_xx, "(a)", "xx_sim"}, {airy_xx, levels_xx, "", "xx_airy", true}},
          vmax_xx,
          "\\sigma^*_{xx}",
          "(a)"});
     spec.rows.push_back(
-        {{{sim_xy, levels_xy, "(b)", "xy_sim"}, {airy_xy, levels_xy, "", "xy_airy"}},
+        {{{sim_xy, levels_xy, "(b)", "xy_sim"}, {airy_xy, levels_xy, "", "xy_airy", true}},
          vmax_xy,
          "\\sigma^*_{xy}",
          "(b)"});

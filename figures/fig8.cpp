@@ -24,7 +24,7 @@ class Fig8Stage final : public StressFigureStage {
  public:
   Fig8Stage() : StressFigureStage(kNeedFit | kNeedStress) {}
   std::string name() const override { return "fig8"; }
-  int version() const override { return 2; }
+  int version() const override { return 4; }
   std::string description() const override {
     return "Fig. 8: sigma_xy of the two-term Airy function (E = -F/(pi d), B1 = F/(pi d))";
   }
@@ -58,7 +58,7 @@ class Fig8Stage final : public StressFigureStage {
     spec.half_x = spec.half_y = half;
     spec.Delta = Delta;
     spec.D = D;
-    spec.rows.push_back({{{two, levels, "", "xy_two_term"}}, vmax, "\\sigma^*_{xy}", ""});
+    spec.rows.push_back({{{two, levels, "", "xy_two_term", true}}, vmax, "\\sigma^*_{xy}", ""});
     out.files = draw_field_figure(page, spec, out.extra);
     out.summary = {{"vmax_xy", vmax}, {"sigma_unit", unit}};
     return out;

@@ -92,9 +92,17 @@ ScalarField crop(const ScalarField& f, double half_x, double half_y) {
   return c;
 }
 
-Dash level_dash(std::size_t i) {
-  static const Dash d[] = {Dash::solid, Dash::dashed, Dash::dotted, Dash::dash_dot};
-  return d[i % 4];
+Stroke level_stroke(double level, const std::vector<double>& levels) {
+  std::vector<double> mags;
+  for (double l : levels) mags.push_back(std::abs(l));
+  std::sort(mags.begin(), mags.end());
+  mags.erase(std::unique(mags.begin(), mags.end()), mags.end());
+  const auto rank =
+      double(std::lower_bound(mags.begin(), mags.end(), std::abs(level)) - mags.begin());
+  const double t = mags.size() > 1 ? rank / double(mags.size() - 1) : 1.0;  // 0 smallest, 1 largest
+  const float grey = float(0.35 * (1.0 - t));
+  Stroke st(Color{grey, grey, grey, 1.0f}, 0.45 + 0.45 * t, level < 0 ? Dash::dashed : Dash::solid);
+  return st;
 }
 
 std::string sci_markup(double v, int digits) {
@@ -221,7 +229,6 @@ int contour_key(Canvas& cv, const FieldFigureSpec& s, double x_min, double x_max
                 bool draw) {
   static const Canvas ref(1.0, 1.0, 300.0);
   TextStyle ts(7.0, HAlign::left, VAlign::middle);
-  const Stroke base(colors::black, 0.6);
   int lines = 0;
   for (const auto& row : s.rows) {
     const std::vector<double>* levels = nullptr;
@@ -238,17 +245,15 @@ int contour_key(Canvas& cv, const FieldFigureSpec& s, double x_min, double x_max
     double x = indent;
     for (std::size_t k = 0; k < levels->size(); ++k) {
       const std::string label = sci_markup((*levels)[k]);
-      const double width = 14.0 + ref.text_box({0.0, 0.0}, label, ts).x1;
+      const double width = 21.0 + ref.text_box({0.0, 0.0}, label, ts).x1;
       if (x > indent && x + width > x_max) {
         x = indent;
         yc += kKeyRow;
         ++lines;
       }
       if (draw) {
-        Stroke st = base;
-        st.dash = level_dash(k);
-        cv.line({x, yc}, {x + 11.0, yc}, st);
-        cv.text({x + 14.0, yc}, label, ts);
+        cv.line({x, yc}, {x + 18.0, yc}, level_stroke((*levels)[k], *levels));
+        cv.text({x + 21.0, yc}, label, ts);
       }
       x += width + 8.0;
     }
@@ -291,7 +296,6 @@ FigureFiles draw_field_figure(const PageStyle& page, const FieldFigureSpec& s,
   const double H = maps_y1 + (key_lines ? 2.0 + kKeyRow * key_lines : 0.0) + kPad;
 
   Canvas canvas(page.width_in, H / 72.0, page.dpi);
-  const Stroke contour_stroke(colors::black, 0.6);
   std::vector<Disk> intruders;
   for (double yc : {0.5 * s.Delta, -0.5 * s.Delta})
     intruders.push_back({{0.0, yc}, 0.5 * s.D, Color::hex(0xd9d9d9), colors::black, 0.6});
@@ -307,12 +311,23 @@ FigureFiles draw_field_figure(const PageStyle& page, const FieldFigureSpec& s,
       const bool is_bottom = r + 1 == rows, is_left = c == 0;
       setup_axes(p, s, is_bottom, is_left);
       p.field(display_field(m.field), ColorMap::diverging(), -row.vmax, row.vmax);
-      for (std::size_t k = 0; k < m.levels.size(); ++k) {
-        Stroke st = contour_stroke;
-        st.dash = level_dash(k);
-        p.contours(m.field, m.levels[k], st);
-      }
+      for (double level : m.levels) p.contours(m.field, level, level_stroke(level, m.levels));
       p.disks(intruders);
+      if (m.airy_cut) {
+        // The cut: x = 0 between the intruders' near edges.
+        const double y_edge = 0.5 * s.Delta - 0.5 * s.D;
+        const Vec2 a = p.map(0.0, y_edge), b = p.map(0.0, -y_edge);
+        TextStyle cs(5.5, HAlign::left, VAlign::middle);
+        const Vec2 at{a.x + 0.09 * w, 0.5 * (a.y + b.y)};
+        const Rect box = canvas.text_box(at, "cut \\vartheta = \\pm\\pi", cs);
+        canvas.fill_rect(box.inset(-1.0), colors::white.with_alpha(0.85f));
+        canvas.text(at, "cut \\vartheta = \\pm\\pi", cs);
+        ArrowStyle as;
+        as.width = 0.5;
+        as.head_length = 2.5;
+        as.head_width = 2.0;
+        canvas.arrow({box.x0 - 1.0, at.y}, {a.x + 1.5, at.y}, as);
+      }
       p.draw_axes(axes_style(is_bottom, is_left));
       // Tags above the y tick labels, left of the frame.
       if (!m.tag.empty())
@@ -324,8 +339,30 @@ FigureFiles draw_field_figure(const PageStyle& page, const FieldFigureSpec& s,
                     TextStyle(8.0, HAlign::center, VAlign::bottom));
       right = x0 + w;
     }
-    colorbar(canvas, {right + kBarGap, y0, right + kBarGap + kBarWidth, y0 + h},
-             ColorMap::diverging(), -row.vmax, row.vmax, row.bar_label);
+    // Extension triangles where a map of the row goes beyond the scale.
+    bool over = false, under = false;
+    for (const auto& m : row.maps)
+      for (double v : m.field.values)
+        if (std::isfinite(v)) {
+          over = over || v > row.vmax;
+          under = under || v < -row.vmax;
+        }
+    const double tri = kBarWidth;  // triangle height, pt
+    const double bx0 = right + kBarGap, bx1 = bx0 + kBarWidth;
+    const Rect bar{bx0, y0 + (over ? tri : 0.0), bx1, y0 + h - (under ? tri : 0.0)};
+    colorbar(canvas, bar, ColorMap::diverging(), -row.vmax, row.vmax, row.bar_label);
+    const ColorMap cmap = ColorMap::diverging();
+    const Stroke edge(colors::black, 0.4);
+    if (over) {
+      const Vec2 t[3] = {{bx0, bar.y0}, {bx1, bar.y0}, {0.5 * (bx0 + bx1), y0}};
+      canvas.polygon(t, cmap(1.0));
+      canvas.polyline(t, edge, true);
+    }
+    if (under) {
+      const Vec2 t[3] = {{bx0, bar.y1}, {bx1, bar.y1}, {0.5 * (bx0 + bx1), y0 + h}};
+      canvas.polygon(t, cmap(0.0));
+      canvas.polyline(t, edge, true);
+    }
   }
   if (key_lines) contour_key(canvas, s, kPad + 2.0, W - kPad, maps_y1 + 2.0, true);
   return figure_files(canvas);

@@ -75,8 +75,12 @@ render::ScalarField symmetric_xy(const io::ArtifactData& stress, double scale);
 // The nodes with |x| <= half_x and |y| <= half_y (both within 1e-9 d).
 render::ScalarField crop(const render::ScalarField& f, double half_x, double half_y);
 
-// Line style of the i-th contour level: solid, dashed, dotted, dash-dot, then again.
-render::Dash level_dash(std::size_t i);
+// Line style of a contour level among `levels`: the sign by the dash (solid
+// positive, dashed negative), the magnitude by the weight and shade (the
+// largest |level| 0.9 pt black, the smallest 0.45 pt dark grey, linearly in
+// rank between), so that no two levels of a map look alike and a level near
+// zero reads as such.
+render::Stroke level_stroke(double level, const std::vector<double>& levels);
 // "5\times10^{-2}" markup of v: the shortest mantissa of at most `digits`
 // decimals that gives v back (else `digits` decimals).
 std::string sci_markup(double v, int digits = 3);
@@ -96,6 +100,10 @@ struct FieldMap {
   std::vector<double> levels;
   std::string tag;
   std::string layout_name;  // PlotFrame name stored in the artifact
+  // An Airy field: marks the segment between the intruders where the
+  // (E + G) vartheta terms jump (the cut vartheta = +-pi of the bipolar
+  // angle), so the discontinuity is not read as a drawing fault.
+  bool airy_cut = false;
 };
 // A row of maps sharing one colour bar on the right.
 struct FieldRow {
@@ -112,9 +120,10 @@ struct FieldFigureSpec {
 };
 // Lays the maps out at true aspect ratio to the page width (rows share x,
 // columns share y; tick labels on the outer panels only), each row with a
-// diverging colour bar (-vmax, vmax; zero white), black contours in the
-// level_dash() styles, grey intruders, and under the maps one line per row
-// keying the contour styles. Stores each panel's frame as
+// diverging colour bar (-vmax, vmax; zero white; a triangle at an end
+// where a map of the row goes beyond it), contours in the level_stroke()
+// styles, grey intruders, and under the maps one line per row keying the
+// contour styles. Stores each panel's frame as
 // layout/<layout_name> in `extra`; returns the PNG.
 FigureFiles draw_field_figure(const PageStyle& page, const FieldFigureSpec& spec,
                               io::ArtifactData& extra);

@@ -341,15 +341,16 @@ TEST(StressFigures, Fig8ContourOfAKnownFieldLandsWhereExpected) {
     ++checked;
   }
   EXPECT_GT(checked, 40);
-  // Nothing dark half-way between the contours x = 0.01 (dashed) and x = 3.
-  EXPECT_FALSE(dark_near(im, f.pixel(1.5, 0.0), 4));
+  // Nothing dark half-way between the contours x = 0.01 (dashed) and x = 3
+  // (off the line y = 0, where the cut between the intruders is labelled).
+  EXPECT_FALSE(dark_near(im, f.pixel(1.5, 3.0), 4));
   EXPECT_FALSE(dark_near(im, f.pixel(1.5, 22.0), 4));
   // The -3e-2 contour (dash-dot) at x = -3: dark somewhere along it.
   int hits = 0;
   for (double y = -24.0; y <= 24.0; y += 0.25) hits += dark_near(im, f.pixel(-3.0, y), 1);
   EXPECT_GT(hits, 20);
   // The colour at x = 12 (above 0.1 of the scale) is red, at x = -12 blue.
-  const render::Vec2 pr = f.pixel(12.0, 0.0), pb = f.pixel(-12.0, 0.0);
+  const render::Vec2 pr = f.pixel(12.0, 3.0), pb = f.pixel(-12.0, 3.0);
   const std::uint8_t* red = im.pixel(int(pr.x), int(pr.y));
   const std::uint8_t* blue = im.pixel(int(pb.x), int(pb.y));
   EXPECT_GT(int(red[0]) - int(red[2]), 40);
@@ -386,3 +387,27 @@ TEST(StressFigures, SciMarkupAndRobustVmax) {
   f.values = {0.1, -0.2, 0.3, -0.44, std::nan("")};
   EXPECT_NEAR(robust_vmax(f, 100.0, 1.0), 0.3, 1e-12);  // 99th percentile of 4 values
 }
+
+namespace granudrag::figures {
+namespace {
+
+// Contour styles: the sign by the dash, the magnitude by the weight, so the
+// caption's four levels of Fig. 7(b) and 8 are four different lines.
+TEST(StressFigures, ContourLevelsAreDistinguishable) {
+  const std::vector<double> levels{3.0e-2, 1.0e-4, -1.0e-4, -3.0e-2};
+  const render::Stroke big = level_stroke(3.0e-2, levels), small = level_stroke(1.0e-4, levels);
+  const render::Stroke neg_small = level_stroke(-1.0e-4, levels),
+                       neg_big = level_stroke(-3.0e-2, levels);
+  EXPECT_EQ(big.dash, render::Dash::solid);
+  EXPECT_EQ(small.dash, render::Dash::solid);
+  EXPECT_EQ(neg_small.dash, render::Dash::dashed);
+  EXPECT_EQ(neg_big.dash, render::Dash::dashed);
+  EXPECT_DOUBLE_EQ(big.width, 0.9);
+  EXPECT_DOUBLE_EQ(small.width, 0.45);
+  EXPECT_DOUBLE_EQ(neg_big.width, big.width);  // one magnitude, one weight
+  EXPECT_GT(small.color.r, big.color.r);       // the smaller level lighter
+  EXPECT_EQ(big.color.r, 0.0f);
+}
+
+}  // namespace
+}  // namespace granudrag::figures
