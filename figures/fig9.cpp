@@ -14,7 +14,13 @@
 //            |vartheta| < arccos(D/Delta).
 // The inside is shaded. Dashed lines: the arc-length weighted means of
 // sigma*_yy over each side (the ring is a circle, so the weight of a point is
-// half the polar angle to its two neighbours), also in the artifact.
+// half the polar angle to its two neighbours), also in the artifact, with a
+// band of +- their error bound: the node errors added linearly with the same
+// weights (neighbouring nodes share contacts through the 1 d kernel, so they
+// are not independent; the bound assumes them fully correlated). The figure
+// states the angle's definition and the lift on this intruder that the
+// contact forces give (forces/lift, positive = attraction), the quantity the
+// paper argues from this profile.
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -33,7 +39,7 @@ class Fig9Stage final : public StressFigureStage {
  public:
   Fig9Stage() : StressFigureStage(kNeedStress) {}
   std::string name() const override { return "fig9"; }
-  int version() const override { return 3; }
+  int version() const override { return 6; }
   std::string description() const override {
     return "Fig. 9: sigma_yy on the upper intruder's surface, outside against inside";
   }
@@ -77,13 +83,16 @@ class Fig9Stage final : public StressFigureStage {
     std::sort(rows.begin(), rows.end(), [&](const Row& a, const Row& b) {
       return polar ? a.polar < b.polar : a.bipolar < b.bipolar;
     });
-    double sw[2] = {0, 0}, sv[2] = {0, 0};
+    double sw[2] = {0, 0}, sv[2] = {0, 0}, se[2] = {0, 0};
     for (const Row& r : rows) {
       sw[r.outside] += r.weight;
       sv[r.outside] += r.weight * r.s;
+      se[r.outside] += r.weight * r.e;
     }
     const double mean_in = sw[0] > 0 ? sv[0] / sw[0] : std::nan("");
     const double mean_out = sw[1] > 0 ? sv[1] / sw[1] : std::nan("");
+    const double mean_in_err = sw[0] > 0 ? se[0] / sw[0] : std::nan("");
+    const double mean_out_err = sw[1] > 0 ? se[1] / sw[1] : std::nan("");
 
     FigureOutput out;
     Table& t = out.table;
@@ -98,6 +107,17 @@ class Fig9Stage final : public StressFigureStage {
       t.row({r.polar, r.bipolar, r.s, r.e, r.outside ? 1.0 : 0.0, r.weight});
     out.extra.put_scalar("mean_outside", mean_out, "1", "arc-length mean of sigma*_yy outside");
     out.extra.put_scalar("mean_inside", mean_in, "1", "arc-length mean of sigma*_yy inside");
+    out.extra.put_scalar("mean_outside_err", mean_out_err, "1",
+                         "bound on its error: node errors added linearly with the same weights");
+    out.extra.put_scalar("mean_inside_err", mean_in_err, "1",
+                         "bound on its error: node errors added linearly with the same weights");
+    const bool has_lift = st.has("forces/lift") && st.f64("forces/lift").size() >= 2;
+    const double lift = has_lift ? st.f64("forces/lift")[1] : std::nan("");
+    const double lift_err =
+        has_lift && st.has("forces/lift_err") ? st.f64("forces/lift_err")[1] : std::nan("");
+    out.extra.put_scalar("lift", lift, "k_n d",
+                         "lift on the upper intruder from its contact forces (> 0 attractive)");
+    out.extra.put_scalar("lift_err", lift_err, "k_n d", "its standard error over seeds");
     out.extra.put_scalar("sigma_unit", unit, "k_n", "F_drag/(pi d) used for sigma*");
     out.extra.set_attribute("angle", polar ? "polar" : "bipolar");
     out.extra.set_attribute("point", in.point);
@@ -113,7 +133,7 @@ class Fig9Stage final : public StressFigureStage {
     }
     all.push_back(0.0);
     auto [y_lo, y_hi] = padded_range(all, 0.05);
-    y_hi += 0.22 * (y_hi - y_lo);
+    y_hi += 0.36 * (y_hi - y_lo);
 
     Canvas canvas(page.width_in, ctx.real("fig9.height"), page.dpi);
     Panel p(canvas, canvas.bounds());
@@ -137,20 +157,28 @@ class Fig9Stage final : public StressFigureStage {
     // Side means as dashed lines over their sides.
     const Stroke mean_stroke(colors::black, 0.7, Dash::dashed);
     TextStyle ms(6.5, HAlign::left, VAlign::bottom);
-    auto mean_line = [&](double a, double b, double m) {
+    auto mean_line = [&](double a, double b, double m, double err, bool label) {
       if (!std::isfinite(m)) return;
+      if (std::isfinite(err) && err > 0) {
+        const Vec2 band[4] = {p.map(a, m - err), p.map(b, m - err), p.map(b, m + err),
+                              p.map(a, m + err)};
+        canvas.polygon(band, Color::hex(0x9e9e9e).with_alpha(0.35f));
+      }
       const double mx[2] = {a, b}, my[2] = {m, m};
       p.line(mx, my, mean_stroke);
-      const Vec2 at = p.map(a, m);
-      canvas.text({at.x + 2.0, at.y - 1.0}, "mean", ms);
+      if (!label) return;
+      char text[64];
+      std::snprintf(text, sizeof text, "mean %.3f \\pm %.3f", m, err);
+      const Vec2 at = p.map(a, m + (std::isfinite(err) ? err : 0.0));
+      canvas.text({at.x + 2.0, at.y - 1.0}, text, ms);
     };
     if (polar) {
-      mean_line(-pi, 0.0, mean_in);
-      mean_line(0.0, pi, mean_out);
+      mean_line(-pi, 0.0, mean_in, mean_in_err, true);
+      mean_line(0.0, pi, mean_out, mean_out_err, true);
     } else {
-      mean_line(-pi, -veq, mean_in);
-      mean_line(veq, pi, mean_in);
-      mean_line(-veq, veq, mean_out);
+      mean_line(-pi, -veq, mean_in, mean_in_err, true);
+      mean_line(veq, pi, mean_in, mean_in_err, false);
+      mean_line(-veq, veq, mean_out, mean_out_err, true);
     }
     const Color col = colors::series(0);
     p.line(x, v, Stroke(col, 0.5));
@@ -175,6 +203,24 @@ class Fig9Stage final : public StressFigureStage {
       p.text({0.0, name_y}, "outside", ts);
       p.text({-0.5 * (pi + veq), name_y}, "inside", ts);
       p.text({0.5 * (pi + veq), name_y}, "inside", ts);
+    }
+    // The angle's definition and the lift, in the corners where sigma_yy ~ 0.
+    // Under the side names, in the head room above the data.
+    TextStyle note(6.0, HAlign::left, VAlign::top);
+    note.color = Color::hex(0x444444);
+    const Rect fr = p.frame();
+    const double note_y = p.map(0.0, name_y).y + 10.0;
+    canvas.text({fr.x0 + 3.0, note_y},
+                polar ? "\\theta: polar angle about the centre, from +x"
+                      : "\\vartheta: the bipolar angle of Fig. 5",
+                note);
+    if (std::isfinite(lift)) {
+      char text[128];
+      std::snprintf(text, sizeof text, "lift (contacts): %+.1e \\pm %.0e k_n d, %s", lift, lift_err,
+                    lift > 0 ? "attractive" : "repulsive");
+      TextStyle ln = note;
+      ln.halign = HAlign::right;
+      canvas.text({fr.x1 - 3.0, note_y + 8.0}, text, ln);
     }
     p.draw_axes();
     PlotFrame::of(p, canvas, false, false).store(out.extra, "surface");
