@@ -3,17 +3,21 @@
 //
 // Inputs: one `drag` run per Delta with drag.snapshot_pairs = 1 (its
 // snapshots/x, snapshots/y pair, taken after the run reached its steady
-// state). Each mobile disk is a line from its first position along its
-// displacement u (minimum image across the periodic x); colour = angle of u
-// (colour wheel), line width proportional to |u| (the 99th percentile over
-// both panels is fig3.max_width). x is shifted so that the intruders sit at
-// x = 0; the panels show |y| <= fig3.half_height. The paper's F_drag =
-// 2.5e-2 leaves our intruders stuck, hence the force key (docs/figures.md).
+// state). Each mobile disk is a thin segment (fig3.line_width) from its
+// first position along its displacement u (minimum image across the
+// periodic x), magnified by one factor for every panel (fig3.length_scale,
+// or so that the 99th percentile of |u| is drawn 1.5 d long); colour = angle
+// of u (colour wheel). The top row is the lab frame; the bottom row the
+// intruders' frame, u - U with U the intruders' own displacement over the
+// gap, where the band that moves with the pair (the plug) is at rest. A key
+// right of the panels gives the magnification and a sample length. x is
+// shifted so that the intruders sit at x = 0; the panels show |y| <=
+// fig3.half_height.
 #include <algorithm>
 #include <cmath>
 
-#include "figures/figures.h"
 #include "figures/figure_stage.h"
+#include "figures/figures.h"
 
 namespace granudrag::figures {
 
@@ -21,21 +25,23 @@ namespace {
 
 using namespace render;
 
-double wrap(double x, double lx) { return x - lx * std::floor(x / lx + 0.5); }
+double wrap(double x, double lx) {
+  return x - lx * std::floor(x / lx + 0.5);
+}
 
 class Fig3Stage final : public FigureStage {
  public:
   std::string name() const override { return "fig3"; }
-  int version() const override { return 3; }
+  int version() const override { return 5; }
   std::string description() const override {
-    return "Fig. 3: displacement fields over 50 t0 for two Delta (angle colour, width ~ length)";
+    return "Fig. 3: displacement fields over 50 t0 for two Delta, in the lab and the intruders' "
+           "frame (angle colour, magnified length)";
   }
   std::vector<std::string> upstream() const override { return {"drag"}; }
 
   static std::map<std::string, io::Value> overrides(double delta, double force) {
-    return {{"scene.Delta", delta},
-            {"drag.force", force},
-            {"drag.snapshot_pairs", std::int64_t{1}}};
+    return {
+        {"scene.Delta", delta}, {"drag.force", force}, {"drag.snapshot_pairs", std::int64_t{1}}};
   }
   std::vector<pipeline::StageInput> figure_inputs(const io::Config& config) const override {
     std::vector<pipeline::StageInput> out;
@@ -51,6 +57,7 @@ class Fig3Stage final : public FigureStage {
     std::vector<double> x0, y0, ux, uy;
     std::vector<Vec2> intruders;
     std::vector<double> intruder_r;
+    double U_x = 0.0, U_y = 0.0;  // the intruders' mean displacement over the gap
     std::string stop_reason;
   };
 
@@ -79,6 +86,8 @@ class Fig3Stage final : public FigureStage {
       if (kind[i] == 2) {
         p.intruders.push_back({x0, y0});
         p.intruder_r.push_back(radius[i]);
+        p.U_x += wrap(sx[n + i] - sx[i], p.lx);
+        p.U_y += sy[n + i] - sy[i];
         continue;
       }
       if (kind[i] != 0) continue;
@@ -86,6 +95,10 @@ class Fig3Stage final : public FigureStage {
       p.y0.push_back(y0);
       p.ux.push_back(wrap(sx[n + i] - sx[i], p.lx));
       p.uy.push_back(sy[n + i] - sy[i]);
+    }
+    if (!p.intruders.empty()) {
+      p.U_x /= double(p.intruders.size());
+      p.U_y /= double(p.intruders.size());
     }
     p.stop_reason = d.has_attribute("stop_reason") ? d.attribute("stop_reason") : "";
     return p;
@@ -95,9 +108,8 @@ class Fig3Stage final : public FigureStage {
     const PageStyle page = page_style(ctx);
     std::vector<PanelData> panels;
     for (double delta : ctx.real_list("fig3.Delta"))
-      panels.push_back(
-          panel_data(ctx.input(point_name("fig3", overrides(delta, ctx.real("fig3.force")))),
-                     delta));
+      panels.push_back(panel_data(
+          ctx.input(point_name("fig3", overrides(delta, ctx.real("fig3.force")))), delta));
 
     // Width scale shared by the panels.
     std::vector<double> lengths;
@@ -110,15 +122,14 @@ class Fig3Stage final : public FigureStage {
       std::nth_element(s.begin(), s.begin() + std::ptrdiff_t(k), s.end());
       u99 = s[k];
     }
-    const double max_w = ctx.real("fig3.max_width");
-    const double pt_per_d = u99 > 0 ? max_w / u99 : 0.0;
-    // Displacements over 50 t0 are a fraction of a diameter: drawn at their
-    // true length, lines as wide as they are long read as bars across the
-    // motion. They are magnified, by default so that the 99th percentile is
-    // drawn 1.5 d long (about one large disk).
+    const double line_w = ctx.real("fig3.line_width");
+    // Displacements over 50 t0 are a fraction of a diameter: they are
+    // magnified, by default so that the 99th percentile is drawn 1.5 d long
+    // (about one large disk), and drawn thin so that a segment's direction
+    // shows beside its colour.
     const double magnify = ctx.real("fig3.length_scale") > 0 ? ctx.real("fig3.length_scale")
-                           : u99 > 0                          ? 1.5 / u99
-                                                              : 1.0;
+                           : u99 > 0                         ? 1.5 / u99
+                                                             : 1.0;
 
     FigureOutput out;
     Table& t = out.table;
@@ -131,21 +142,25 @@ class Fig3Stage final : public FigureStage {
     t.add("length", "d", "|u|");
     t.add("angle", "rad", "atan2(uy, ux), the colour");
     t.add("width", "pt", "line width drawn");
+    t.add("ux_rel", "d", "displacement x in the intruders' frame, ux - U_x (bottom row)");
+    t.add("uy_rel", "d", "displacement y in the intruders' frame, uy - U_y");
     for (std::size_t k = 0; k < panels.size(); ++k) {
       const auto& p = panels[k];
       for (std::size_t i = 0; i < p.ux.size(); ++i) {
         const double len = std::hypot(p.ux[i], p.uy[i]);
         t.row({double(k), p.delta, p.x0[i], p.y0[i], p.ux[i], p.uy[i], len,
-               std::atan2(p.uy[i], p.ux[i]), len * pt_per_d});
+               std::atan2(p.uy[i], p.ux[i]), line_w, p.ux[i] - p.U_x, p.uy[i] - p.U_y});
       }
     }
 
-    // Layout: panels side by side, colour wheel on the right.
+    // Layout: panels side by side, the lab frame above the intruders'
+    // frame; colour wheel and length key on the right.
     const double half_h = ctx.real("fig3.half_height");
-    const double wheel_room = 40.0;
+    const double wheel_room = 44.0;
     const int np = static_cast<int>(panels.size());
+    double d_to_pt = 0.0;  // panel scale, pt per d (the same in every panel)
     auto layout = [&](Canvas& c, bool draw) -> double {
-      const double gap = 5.0, top = 13.0;
+      const double gap = 5.0, top = 13.0, row_gap = 14.0;
       const double avail = c.width_pt() - wheel_room;
       // The first panel carries the y labels; the others get frames of the
       // same size to its right.
@@ -153,51 +168,75 @@ class Fig3Stage final : public FigureStage {
       {
         const auto& pd = panels.front();
         Panel probe(c, c.bounds());
-        probe.x_axis(-pd.lx / 2, pd.lx / 2).y_axis(-half_h, half_h).x_label("x/d").y_label("y/d")
+        probe.x_axis(-pd.lx / 2, pd.lx / 2)
+            .y_axis(-half_h, half_h)
+            .x_label("x/d")
+            .y_label("y/d")
             .x_tick_target(3);
         probe.fit_into(Rect{3.0, top, avail, c.height_pt() - 3.0});
         // Frame width w solves x0 + np w + (np - 1) gap = avail.
         const double w = (avail - probe.frame().x0 - gap * (np - 1)) / np;
         const double h = w * (2.0 * half_h) / pd.lx;
         first_frame = Rect{probe.frame().x0, top, probe.frame().x0 + w, top + h};
+        d_to_pt = w / pd.lx;
       }
       double bottom = 0.0;
-      for (int k = 0; k < np; ++k) {
-        const auto& pd = panels[std::size_t(k)];
-        AxesStyle st;
-        st.y_tick_labels = k == 0;
-        const double x0 = first_frame.x0 + k * (first_frame.width() + gap);
-        Panel p(c, Rect{x0, first_frame.y0, x0 + first_frame.width(), first_frame.y1});
-        p.x_axis(-pd.lx / 2, pd.lx / 2).y_axis(-half_h, half_h).x_label("x/d").x_tick_target(3);
-        if (k == 0) p.y_label("y/d");
-        if (draw) {
-          std::vector<Segment> segs;
-          for (std::size_t i = 0; i < pd.ux.size(); ++i) {
-            const double len = std::hypot(pd.ux[i], pd.uy[i]);
-            if (!(len > 0)) continue;
-            segs.push_back({{pd.x0[i], pd.y0[i]},
-                            {pd.x0[i] + magnify * pd.ux[i], pd.y0[i] + magnify * pd.uy[i]},
-                            len * pt_per_d,
-                            angle_color(std::atan2(pd.uy[i], pd.ux[i]))});
+      for (int row = 0; row < 2; ++row) {
+        const bool relative = row == 1;
+        const double y0 = first_frame.y0 + row * (first_frame.height() + row_gap);
+        for (int k = 0; k < np; ++k) {
+          const auto& pd = panels[std::size_t(k)];
+          AxesStyle st;
+          st.y_tick_labels = k == 0;
+          st.x_tick_labels = relative;
+          const double x0 = first_frame.x0 + k * (first_frame.width() + gap);
+          Panel p(c, Rect{x0, y0, x0 + first_frame.width(), y0 + first_frame.height()});
+          p.x_axis(-pd.lx / 2, pd.lx / 2).y_axis(-half_h, half_h).x_tick_target(3);
+          if (relative) p.x_label("x/d");
+          if (k == 0) p.y_label("y/d");
+          if (draw) {
+            std::vector<Segment> segs;
+            for (std::size_t i = 0; i < pd.ux.size(); ++i) {
+              const double ux = pd.ux[i] - (relative ? pd.U_x : 0.0);
+              const double uy = pd.uy[i] - (relative ? pd.U_y : 0.0);
+              if (!(std::hypot(ux, uy) > 0)) continue;
+              segs.push_back({{pd.x0[i], pd.y0[i]},
+                              {pd.x0[i] + magnify * ux, pd.y0[i] + magnify * uy},
+                              line_w,
+                              angle_color(std::atan2(uy, ux))});
+            }
+            p.segments(segs, Cap::round);
+            std::vector<Disk> intr;
+            for (std::size_t i = 0; i < pd.intruders.size(); ++i)
+              intr.push_back(
+                  {pd.intruders[i], pd.intruder_r[i], colors::light_gray, colors::black, 0.6});
+            p.disks(intr);
+            p.draw_axes(st);
+            std::string tag = std::string("(") + char('a' + row * np + k) +
+                              ") \\Delta = " + number_text(pd.delta) + "d";
+            if (pd.stop_reason == "stuck") tag += " (stuck)";
+            if (relative) tag += ", pair's frame";
+            c.text({p.frame().x0, p.frame().y0 - 3.0}, tag,
+                   TextStyle(6.5, HAlign::left, VAlign::bottom));
           }
-          p.segments(segs, Cap::butt);
-          std::vector<Disk> intr;
-          for (std::size_t i = 0; i < pd.intruders.size(); ++i)
-            intr.push_back({pd.intruders[i], pd.intruder_r[i], colors::light_gray,
-                            colors::black, 0.6});
-          p.disks(intr);
-          p.draw_axes(st);
-          std::string tag = std::string("(") + char('a' + k) + ") \\Delta = " +
-                            number_text(pd.delta) + "d";
-          if (pd.stop_reason == "stuck") tag += " (stuck)";
-          c.text({p.frame().x0, p.frame().y0 - 3.0}, tag,
-                 TextStyle(8.0, HAlign::left, VAlign::bottom));
+          bottom = std::max(bottom, p.axes_box(st).y1);
         }
-        bottom = std::max(bottom, p.axes_box(st).y1);
       }
       if (draw) {
         const double cx = c.width_pt() - wheel_room / 2 - 1.0;
         color_wheel(c, {cx, first_frame.y0 + 0.5 * first_frame.height()}, 12.0);
+        // The length key: the 99th percentile as drawn, and the factor.
+        const double ky = first_frame.y1 + 0.5 * row_gap + 0.5 * first_frame.height();
+        const double len_pt = magnify * u99 * d_to_pt;
+        c.line({cx - 0.5 * len_pt, ky}, {cx + 0.5 * len_pt, ky},
+               Stroke(colors::black, std::max(line_w, 0.6)));
+        TextStyle ks(5.5, HAlign::center, VAlign::top);
+        char a[48], m[48];
+        std::snprintf(a, sizeof a, "|u| = %.2g d", u99);
+        std::snprintf(m, sizeof m, "drawn \\times%.3g", magnify);
+        const Rect r1 = c.text({cx, ky + 3.0}, a, ks);
+        const Rect r2 = c.text({cx, r1.y1 + 1.0}, m, ks);
+        c.text({cx, r2.y1 + 1.0}, "over 50 t_0", ks);
       }
       return bottom;
     };
@@ -208,18 +247,24 @@ class Fig3Stage final : public FigureStage {
     out.files = figure_files(canvas);
     out.extra.put_scalar("force", ctx.real("fig3.force"), "k_n d", "F_drag of the runs");
     out.extra.put_scalar("u99", u99, "d", "99th percentile of |u| over both panels");
-    out.extra.put_scalar("width_per_d", pt_per_d, "pt/d", "line width per unit displacement");
+    out.extra.put_scalar("line_width", line_w, "pt", "width of every segment");
+    for (std::size_t k = 0; k < panels.size(); ++k) {
+      out.extra.put_scalar("U_x/" + std::to_string(k), panels[k].U_x, "d",
+                           "the intruders' displacement x over the gap, panel k");
+      out.extra.put_scalar("U_y/" + std::to_string(k), panels[k].U_y, "d",
+                           "the intruders' displacement y over the gap, panel k");
+    }
     out.extra.put_scalar("length_magnification", magnify, "1",
                          "drawn line length over the displacement");
     out.summary = {{"force", ctx.real("fig3.force")}, {"u99", u99}, {"rows", t.rows()}};
-    for (const auto& p : panels) out.summary["stop_reason_Delta_" + number_text(p.delta)] = p.stop_reason;
+    for (const auto& p : panels)
+      out.summary["stop_reason_Delta_" + number_text(p.delta)] = p.stop_reason;
     return out;
   }
 
  protected:
   std::vector<std::string> figure_keys() const override {
-    return {"fig3.force", "fig3.Delta", "fig3.max_width", "fig3.half_height",
-            "fig3.length_scale"};
+    return {"fig3.force", "fig3.Delta", "fig3.line_width", "fig3.half_height", "fig3.length_scale"};
   }
 };
 

@@ -184,14 +184,15 @@ io::Schema build() {
   s.add(choice("fig2.eq4_mass", "small", {"small", "mean"},
                "m in Mm/(M+m) of Eq. (4): the small-disk mass or the mean disk mass"));
   s.add(real("fig2.eq4_F_Y", 0.0, "k_n d", non_negative(),
-             "F_Y of the Eq. (4) line; 0: least squares on the moving single-intruder points"));
+             "F_Y of the Eq. (4) line; 0: the midpoint of the single intruder's stuck-to-moving "
+             "bracket (no line without one)"));
   s.add(real("fig3.force", 2.5e-2, "k_n d", positive(),
              "F_drag of the Fig. 3 runs (the paper's 2.5e-2; a steady state with disk rotation)"));
   s.add(real_list("fig3.Delta", {15.0, 20.0}, "d", positive(), 1, "Delta of the Fig. 3 panels"));
   s.add(real("fig3.length_scale", 0.0, "1", non_negative(),
              "Fig. 3 drawn length over displacement; 0: the 99th percentile is drawn 1.5 d long"));
-  s.add(real("fig3.max_width", 1.5, "pt", positive(),
-             "Fig. 3 line width of the largest displacement (99th percentile), width ~ length"));
+  s.add(real("fig3.line_width", 0.5, "pt", positive(),
+             "Fig. 3 width of every displacement segment (the length carries |u|)"));
   s.add(real("fig3.half_height", 30.0, "d", positive(),
              "Fig. 3 panels show |y| <= this (the whole box width in x)"));
   s.add(real("fig4.height", 4.4, "in", open_closed(0.0, 20.0),
