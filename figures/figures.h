@@ -18,6 +18,8 @@ const pipeline::Stage& fig7_stage();
 const pipeline::Stage& fig8_stage();
 const pipeline::Stage& fig9_stage();
 const pipeline::Stage& figA1_stage();
+// Beyond the paper's figures: what a reader looks for beside them.
+const pipeline::Stage& figlift_stage();
 
 // Every figure stage, in figure order.
 const std::vector<const pipeline::Stage*>& figure_stages();

@@ -308,3 +308,41 @@ TEST(Figures, ExportsArePngPdfSvgAndCsvOfTheArtifact) {
   EXPECT_NE(std::string(svg.begin(), svg.end()).find("<svg"), std::string::npos);
   EXPECT_TRUE(fig2_stage().has_exports());
 }
+
+namespace granudrag::figures {
+namespace {
+
+// The lift figure: the mean of the two intruders' lifts over F_drag, errors
+// added linearly; the single intruder (no lift) left out.
+TEST(Figures, LiftFigureAveragesTheOuterIntrudersAndLeavesOutOneIntruder) {
+  auto make = [](const std::string& name) {
+    io::ArtifactData d = fig2_input(name);
+    ParsedPoint p = parse_point_name(name);
+    const double F = p.get("drag.force", 0), Delta = p.get("scene.Delta", 20);
+    // Delta = 15d repulsive, 20d attractive; upper and lower differ.
+    const double sign = Delta == 15 ? -1.0 : 1.0;
+    d.put("lift", {sign * 0.10 * F, sign * 0.06 * F}, "k_n d", "");
+    d.put("lift_error", {0.01 * F, 0.03 * F}, "k_n d", "");
+    return d;
+  };
+  pipeline::StageResult r = run_stage(figlift_stage(), config(), make);
+  Table t = Table::load(r.data);
+  ASSERT_EQ(t.rows(), 4u);  // 2 Delta x 2 forces; the single intruder has no lift
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    const double F = t["F_drag"].values[i];
+    const double sign = t["Delta"].values[i] == 15 ? -1.0 : 1.0;
+    EXPECT_NEAR(t["lift"].values[i], sign * 0.08 * F, 1e-15);
+    EXPECT_NEAR(t["lift_error"].values[i], 0.02 * F, 1e-15);
+    EXPECT_NEAR(t["lift_over_F"].values[i], sign * 0.08, 1e-12);
+    EXPECT_EQ(t["N_intruder"].values[i], 2.0);
+  }
+  // Delta = 15d (vermillion circles) below zero at F = 0.04, Delta = 20d
+  // (green triangles) above it.
+  render::Image im = render::decode_png(r.data.bytes("png"));
+  PlotFrame f = PlotFrame::load(r.data, "lift");
+  EXPECT_LT(nearest_color(im, f.pixel(0.04, -0.08), 9, render::colors::red), 40.0);
+  EXPECT_LT(nearest_color(im, f.pixel(0.04, 0.08), 9, render::colors::green), 40.0);
+}
+
+}  // namespace
+}  // namespace granudrag::figures

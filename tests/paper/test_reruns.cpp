@@ -162,9 +162,10 @@ TEST(Reruns, NewForceRunsOnlyItsDragAndWhatDependsOnIt) {
       "      drag.force: [0.02, 0.05, 0.03]\n");
   Result r = run(w, cfg);
   ASSERT_EQ(r.code, 0) << r.output;
-  // figA1 draws the Delta = 20d two-intruder points beside the three-intruder ones.
+  // figA1 draws the Delta = 20d two-intruder points beside the three-intruder
+  // ones; figlift draws the lift of every two-intruder point.
   const std::set<std::string> expected = {"drag[drag.force=0.03]", "steady[drag.force=0.03]",
-                                          "fig2", "figA1"};
+                                          "fig2", "figA1", "figlift"};
   EXPECT_EQ(computed(r.output), expected) << "computed:\n" << show(computed(r.output));
 }
 
