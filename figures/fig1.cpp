@@ -24,7 +24,7 @@ const Color kEdge = Color::hex(0x2b2b2b);
 class Fig1Stage final : public FigureStage {
  public:
   std::string name() const override { return "fig1"; }
-  int version() const override { return 3; }
+  int version() const override { return 4; }
   std::string description() const override {
     return "Fig. 1: snapshot of the set-up (disks by size, walls, intruders, F_drag)";
   }

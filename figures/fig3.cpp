@@ -32,7 +32,7 @@ double wrap(double x, double lx) {
 class Fig3Stage final : public FigureStage {
  public:
   std::string name() const override { return "fig3"; }
-  int version() const override { return 5; }
+  int version() const override { return 6; }
   std::string description() const override {
     return "Fig. 3: displacement fields over 50 t0 for two Delta, in the lab and the intruders' "
            "frame (angle colour, magnified length)";

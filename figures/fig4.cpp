@@ -40,7 +40,7 @@ int status_code(const std::string& s) {
 class Fig4Stage final : public FigureStage {
  public:
   std::string name() const override { return "fig4"; }
-  int version() const override { return 5; }
+  int version() const override { return 6; }
   std::string description() const override {
     return "Fig. 4: yield force F_Y against mu_b with F_Y = 9.2e2 mu_b m g";
   }

@@ -40,7 +40,7 @@ class Fig5Stage final : public StressFigureStage {
  public:
   Fig5Stage() : StressFigureStage(kNeedFit | kNeedStress) {}
   std::string name() const override { return "fig5"; }
-  int version() const override { return 4; }
+  int version() const override { return 5; }
   std::string description() const override {
     return "Fig. 5: surface stresses of the upper intruder against vartheta with their order-8 "
            "Fourier series";

@@ -48,7 +48,7 @@ class Fig6Stage final : public StressFigureStage {
  public:
   Fig6Stage() : StressFigureStage(kNeedFit | kNeedStress) {}
   std::string name() const override { return "fig6"; }
-  int version() const override { return 4; }
+  int version() const override { return 5; }
   std::string description() const override {
     return "Fig. 6: |x_i| of the fitted Airy coefficients, open positive, filled negative";
   }

@@ -28,7 +28,7 @@ class Fig7Stage final : public StressFigureStage {
  public:
   Fig7Stage() : StressFigureStage(kNeedFit | kNeedStress) {}
   std::string name() const override { return "fig7"; }
-  int version() const override { return 4; }
+  int version() const override { return 5; }
   std::string description() const override {
     return "Fig. 7: sigma_xx and sigma_xy of the simulation and of the fitted Airy function";
   }

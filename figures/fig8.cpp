@@ -24,7 +24,7 @@ class Fig8Stage final : public StressFigureStage {
  public:
   Fig8Stage() : StressFigureStage(kNeedFit | kNeedStress) {}
   std::string name() const override { return "fig8"; }
-  int version() const override { return 4; }
+  int version() const override { return 5; }
   std::string description() const override {
     return "Fig. 8: sigma_xy of the two-term Airy function (E = -F/(pi d), B1 = F/(pi d))";
   }

@@ -39,7 +39,7 @@ class Fig9Stage final : public StressFigureStage {
  public:
   Fig9Stage() : StressFigureStage(kNeedStress) {}
   std::string name() const override { return "fig9"; }
-  int version() const override { return 6; }
+  int version() const override { return 7; }
   std::string description() const override {
     return "Fig. 9: sigma_yy on the upper intruder's surface, outside against inside";
   }

@@ -37,7 +37,7 @@ struct LiftPoint {
 class FigLiftStage final : public FigureStage {
  public:
   std::string name() const override { return "figlift"; }
-  int version() const override { return 2; }
+  int version() const override { return 3; }
   std::string description() const override {
     return "lift on the outer intruders over F_drag against F_drag, by Delta and phi";
   }

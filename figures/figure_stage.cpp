@@ -161,15 +161,38 @@ pipeline::StageResult FigureStage::run(const pipeline::StageContext& ctx) const 
   pipeline::StageResult r;
   r.data = std::move(f.extra);
   f.table.store(r.data);
-  const std::string csv = f.table.csv();
+  // What the figure was made from: its keys with their values and its
+  // inputs (sweep points by their overrides), all of which enter its
+  // artifact key, so the files' bytes still depend on the key alone.
+  std::string keys_text;
+  for (const auto& k : keys()) {
+    if (!keys_text.empty()) keys_text += "; ";
+    keys_text += k + "=" + io::canonical_text(ctx.param(k));
+  }
+  std::string inputs_text;
+  for (const auto& n : ctx.input_names()) inputs_text += (inputs_text.empty() ? "" : "; ") + n;
+  const std::string title = name() + ": " + description();
+  std::string csv = "# " + title + "\n# keys: " + keys_text + "\n# inputs (" +
+                    std::to_string(ctx.input_names().size()) + "): " + inputs_text + "\n";
+  csv += f.table.csv();
   r.data.put_bytes("csv", std::vector<std::uint8_t>(csv.begin(), csv.end()),
-                   "the table behind the figure as CSV");
-  render::Image img = render::decode_png(f.files.png);
+                   "the table behind the figure as CSV, after '#' lines saying what it was made "
+                   "from");
+  render::Image& img = f.files.image;
+  img.text = {{"Title", title},
+              {"Software", "granudrag"},
+              {"granudrag:keys", keys_text},
+              {"granudrag:inputs", inputs_text}};
   r.data.put_scalar_int("width_px", img.width, "px", "figure width");
   r.data.put_scalar_int("height_px", img.height, "px", "figure height");
-  r.data.put_bytes("png", std::move(f.files.png), "the figure (PNG)");
-  r.data.put_bytes("pdf", std::move(f.files.pdf), "the figure as a vector page (PDF)");
-  r.data.put_bytes("svg", std::move(f.files.svg), "the figure as a vector page (SVG)");
+  const render::VectorMetadata meta{title, "inputs: " + inputs_text, keys_text};
+  auto bytes = [&](render::VectorFormat format) {
+    const std::string b = render::vector_bytes(f.files.page, format, meta);
+    return std::vector<std::uint8_t>(b.begin(), b.end());
+  };
+  r.data.put_bytes("png", render::encode_png(img), "the figure (PNG)");
+  r.data.put_bytes("pdf", bytes(render::VectorFormat::pdf), "the figure as a vector page (PDF)");
+  r.data.put_bytes("svg", bytes(render::VectorFormat::svg), "the figure as a vector page (SVG)");
   r.summary = std::move(f.summary);
   r.summary["rows"] = f.table.rows();
   r.summary["width_px"] = img.width;
@@ -236,16 +259,10 @@ render::Vec2 PlotFrame::pixel(double x, double y) const {
 }
 
 FigureFiles figure_files(const render::Canvas& canvas) {
-  render::Image img = canvas.render();
-  img.dpi = canvas.dpi();
   FigureFiles f;
-  f.png = render::encode_png(img);
-  auto bytes = [&](render::VectorFormat format) {
-    const std::string b = render::vector_bytes(canvas.vector_list(), format);
-    return std::vector<std::uint8_t>(b.begin(), b.end());
-  };
-  f.pdf = bytes(render::VectorFormat::pdf);
-  f.svg = bytes(render::VectorFormat::svg);
+  f.image = canvas.render();
+  f.image.dpi = canvas.dpi();
+  f.page = canvas.vector_list();
   return f;
 }
 

@@ -67,9 +67,13 @@ class Table {
 // Shortest decimal that parses back to the same double; "nan", "inf", "-inf".
 std::string number_text(double v);
 
-// The files of one drawn page.
+// One drawn page: its pixels and its vector operations. FigureStage::run
+// encodes them as PNG, PDF and SVG with what the figure was made from (its
+// keys and inputs) in the PNG's text chunks, the PDF's document information,
+// the SVG's <desc> and the CSV's comment lines.
 struct FigureFiles {
-  std::vector<std::uint8_t> png, pdf, svg;
+  render::Image image;
+  render::VectorList page;
 };
 
 // What a figure's make() returns.
@@ -158,7 +162,7 @@ struct PlotFrame {
 };
 
 // Canvas rendered to PNG bytes.
-// The PNG (rendered by OSMesa, with the canvas's dpi) and the PDF and SVG of a page.
+// The page rendered by OSMesa (with the canvas's dpi) and its vector operations.
 FigureFiles figure_files(const render::Canvas& canvas);
 
 // Data range [lo, hi] of finite values padded by `pad` of the span on both

@@ -2,16 +2,16 @@
 #include "render/image.h"
 
 #include <png.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
-#include <atomic>
-#include <unistd.h>
 
 namespace granudrag::render {
 
@@ -44,9 +44,8 @@ bool is_opaque(const Image& im) {
 
 // Everything that lives across setjmp is plain data owned by the caller, so a
 // longjmp out of libpng skips no destructor.
-bool encode_raw(const Image& image, int level, bool opaque,
-                const std::vector<png_bytep>& rows, std::vector<std::uint8_t>& out,
-                char* err) {
+bool encode_raw(const Image& image, int level, bool opaque, const std::vector<png_bytep>& rows,
+                std::vector<std::uint8_t>& out, char* err) {
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, err, error_fn, warning_fn);
   if (!png) return false;
   png_infop info = png_create_info_struct(png);
@@ -68,6 +67,18 @@ bool encode_raw(const Image& image, int level, bool opaque,
     const auto ppm = png_uint_32(std::lround(image.dpi / 0.0254));
     png_set_pHYs(png, info, ppm, ppm, PNG_RESOLUTION_METER);
   }
+  std::vector<png_text> texts(image.text.size());
+  for (std::size_t i = 0; i < image.text.size(); ++i) {
+    png_text& t = texts[i];
+    std::memset(&t, 0, sizeof t);
+    t.compression = PNG_ITXT_COMPRESSION_NONE;
+    t.key = const_cast<png_charp>(image.text[i].first.c_str());
+    t.text = const_cast<png_charp>(image.text[i].second.c_str());
+    t.itxt_length = image.text[i].second.size();
+    t.lang = const_cast<png_charp>("");
+    t.lang_key = const_cast<png_charp>("");
+  }
+  if (!texts.empty()) png_set_text(png, info, texts.data(), int(texts.size()));
   png_write_info(png, info);
   if (opaque) png_set_filler(png, 0, PNG_FILLER_AFTER);  // drop the alpha byte
   png_write_image(png, const_cast<png_bytepp>(rows.data()));
@@ -141,7 +152,8 @@ Image decode_png(const std::vector<std::uint8_t>& bytes) {
   Image im = finish_read(pi, "decode_png");
   // pHYs is not exposed by the simplified API; look for it by hand.
   for (std::size_t p = 8; p + 12 <= bytes.size();) {
-    const std::uint32_t len = (std::uint32_t(bytes[p]) << 24) | (std::uint32_t(bytes[p + 1]) << 16) |
+    const std::uint32_t len = (std::uint32_t(bytes[p]) << 24) |
+                              (std::uint32_t(bytes[p + 1]) << 16) |
                               (std::uint32_t(bytes[p + 2]) << 8) | bytes[p + 3];
     if (std::memcmp(&bytes[p + 4], "pHYs", 4) == 0 && len == 9 && p + 17 <= bytes.size()) {
       const std::uint8_t* d = &bytes[p + 8];
@@ -185,7 +197,8 @@ Image diff_image(const Image& a, const Image& b, double gain) {
     int m = 0;
     for (int c = 0; c < 4; ++c) m = std::max(m, std::abs(int(a.rgba[p + c]) - int(b.rgba[p + c])));
     if (m == 0) {
-      const int grey = (int(a.rgba[p]) * 77 + int(a.rgba[p + 1]) * 150 + int(a.rgba[p + 2]) * 29) >> 8;
+      const int grey =
+          (int(a.rgba[p]) * 77 + int(a.rgba[p + 1]) * 150 + int(a.rgba[p + 2]) * 29) >> 8;
       const auto v = std::uint8_t(191 + grey / 4);  // faint context
       out.rgba[p] = out.rgba[p + 1] = out.rgba[p + 2] = v;
     } else {

@@ -28,16 +28,17 @@ namespace granudrag::render {
 struct Image {
   int width = 0;
   int height = 0;
-  double dpi = 0.0;                // written as pHYs when > 0
+  double dpi = 0.0;  // written as pHYs when > 0
+  // Written as iTXt chunks (UTF-8 text under a Latin-1 keyword of 1-79
+  // characters), in order: what a figure was made from.
+  std::vector<std::pair<std::string, std::string>> text;
   std::vector<std::uint8_t> rgba;  // width * height * 4, row 0 at the top
 
   Image() = default;
   Image(int w, int h, std::uint8_t fill = 0)
       : width(w), height(h), rgba(std::size_t(w) * std::size_t(h) * 4, fill) {}
   std::uint8_t* pixel(int x, int y) { return &rgba[(std::size_t(y) * width + x) * 4]; }
-  const std::uint8_t* pixel(int x, int y) const {
-    return &rgba[(std::size_t(y) * width + x) * 4];
-  }
+  const std::uint8_t* pixel(int x, int y) const { return &rgba[(std::size_t(y) * width + x) * 4]; }
   bool same_pixels(const Image& o) const {
     return width == o.width && height == o.height && rgba == o.rgba;
   }
@@ -52,9 +53,9 @@ Image read_png(const std::string& path);
 Image decode_png(const std::vector<std::uint8_t>& bytes);
 
 struct ImageDifference {
-  double rms = 0.0;             // over all channels, 0-255 scale
-  int max_abs = 0;              // largest channel difference
-  std::size_t differing = 0;    // pixels with any channel different
+  double rms = 0.0;           // over all channels, 0-255 scale
+  int max_abs = 0;            // largest channel difference
+  std::size_t differing = 0;  // pixels with any channel different
 };
 // Throws std::invalid_argument when the sizes differ.
 ImageDifference compare_images(const Image& a, const Image& b);

@@ -358,7 +358,28 @@ std::string renumber_svg_ids(const std::string& svg) {
 
 }  // namespace
 
-std::string vector_bytes(const VectorList& page, VectorFormat format) {
+std::string xml_escaped(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string vector_bytes(const VectorList& page, VectorFormat format,
+                         const VectorMetadata& metadata) {
   OutlineFonts& fonts = OutlineFonts::instance();
   std::lock_guard<std::mutex> lock(fonts.mutex);
   std::string out;
@@ -369,6 +390,13 @@ std::string vector_bytes(const VectorList& page, VectorFormat format) {
     // bytes must depend on its data only.
     cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATE_DATE, "2000-01-01T00:00:00Z");
     cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATOR, "granudrag");
+    if (!metadata.title.empty())
+      cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_TITLE, metadata.title.c_str());
+    if (!metadata.subject.empty())
+      cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_SUBJECT, metadata.subject.c_str());
+    if (!metadata.keywords.empty())
+      cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_KEYWORDS,
+                                     metadata.keywords.c_str());
   } else {
     surface = cairo_svg_surface_create_for_stream(append_bytes, &out, page.width, page.height);
     cairo_svg_surface_restrict_to_version(surface, CAIRO_SVG_VERSION_1_1);
@@ -423,11 +451,20 @@ std::string vector_bytes(const VectorList& page, VectorFormat format) {
     throw std::runtime_error(
         std::string("vector: cairo failed: ") +
         cairo_status_to_string(drawn != CAIRO_STATUS_SUCCESS ? drawn : finished));
-  return format == VectorFormat::svg ? renumber_svg_ids(out) : out;
+  if (format == VectorFormat::pdf) return out;
+  out = renumber_svg_ids(out);
+  std::string desc;
+  for (const std::string* f : {&metadata.title, &metadata.subject, &metadata.keywords})
+    if (!f->empty()) desc += (desc.empty() ? "" : "\n") + xml_escaped(*f);
+  if (!desc.empty()) {
+    const auto tag_end = out.find('>', out.find("<svg"));
+    if (tag_end != std::string::npos) out.insert(tag_end + 1, "\n<desc>" + desc + "</desc>");
+  }
+  return out;
 }
 
 void write_vector(const VectorList& page, VectorFormat format, const std::string& path) {
-  const std::string bytes = vector_bytes(page, format);
+  const std::string bytes = vector_bytes(page, format, {});
   namespace fs = std::filesystem;
   const fs::path target(path);
   if (target.has_parent_path()) fs::create_directories(target.parent_path());

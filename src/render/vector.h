@@ -23,8 +23,15 @@ namespace granudrag::render {
 
 enum class VectorFormat { pdf, svg };
 
+// What the page is, for the PDF's document information (title, subject,
+// keywords) and an SVG <desc>; empty fields are left out.
+struct VectorMetadata {
+  std::string title, subject, keywords;
+};
+
 // The file's bytes. Thread-safe (fonts are shared under a lock).
-std::string vector_bytes(const VectorList& page, VectorFormat format);
+std::string vector_bytes(const VectorList& page, VectorFormat format,
+                         const VectorMetadata& metadata = {});
 
 // Writes vector_bytes() to path (through a temporary file and a rename).
 void write_vector(const VectorList& page, VectorFormat format, const std::string& path);

@@ -192,9 +192,15 @@ TEST(Figures, Fig2TableOrdersSeriesFlagsStuckAndFitsEq4) {
   EXPECT_DOUBLE_EQ(lv.front(), 0.0);
   EXPECT_NEAR(lv.back(), std::sqrt((lf.back() - r.data.scalar("eq4/F_Y")) / c), 1e-12);
 
-  // CSV: header with units, one line per row, NaN spelled out.
+  // CSV: three '#' lines saying what the figure was made from (its keys and
+  // inputs), then the header with units, one line per row, NaN spelled out.
   const auto& csv = r.data.bytes("csv");
-  const std::string text(csv.begin(), csv.end());
+  const std::string all(csv.begin(), csv.end());
+  EXPECT_EQ(all.rfind("# fig2: ", 0), 0u);
+  EXPECT_NE(all.find("\n# keys: "), std::string::npos);
+  EXPECT_NE(all.find("fig2.eq4_mass=\"small\""), std::string::npos);
+  EXPECT_NE(all.find("\n# inputs (6): fig2_delta/"), std::string::npos);
+  const std::string text = all.substr(all.find("\nseries,") + 1);
   EXPECT_EQ(text.substr(0, text.find('\n')),
             "series,N_intruder,Delta [d],phi,F_drag [k_n d],V [d/sqrt(m/k_n)],"
             "V_error [d/sqrt(m/k_n)],state,stuck,V_plotted [d/sqrt(m/k_n)],steady,max_time");
@@ -229,6 +235,14 @@ TEST(Figures, Fig2PngHasItsSizeIsDeterministicAndShowsTheMarkers) {
   pipeline::StageResult b = run_stage(fig2_stage(), cfg, fig2_input);
   EXPECT_EQ(a.data.bytes("png"), b.data.bytes("png"));
   EXPECT_EQ(a.data.bytes("csv"), b.data.bytes("csv"));
+  // The PNG says what it was made from in iTXt chunks; the PDF and SVG too.
+  const auto& png = a.data.bytes("png");
+  const std::string png_text(png.begin(), png.end());
+  EXPECT_NE(png_text.find("iTXt"), std::string::npos);
+  EXPECT_NE(png_text.find("granudrag:keys"), std::string::npos);
+  EXPECT_NE(png_text.find("fig2.eq4_mass=\"small\""), std::string::npos);
+  const auto& svg = a.data.bytes("svg");
+  EXPECT_NE(std::string(svg.begin(), svg.end()).find("<desc>fig2: "), std::string::npos);
   render::Image im = render::decode_png(a.data.bytes("png"));
   EXPECT_EQ(im.width, 1020);   // 3.4 in x 300 dpi
   EXPECT_EQ(im.height, 1440);  // 4.8 in x 300 dpi
@@ -289,7 +303,12 @@ TEST(Figures, Fig4TableFitAndDpi) {
   render::Image hi = render::decode_png(h.data.bytes("png"));
   EXPECT_EQ(hi.width, 510);
   EXPECT_EQ(hi.height, 660);
-  EXPECT_EQ(h.data.bytes("csv"), r.data.bytes("csv"));
+  // The same table; only the '#' line with the keys names the other dpi.
+  auto table_part = [](const std::vector<std::uint8_t>& b) {
+    const std::string t(b.begin(), b.end());
+    return t.substr(t.find("\nmu_b,") + 1);
+  };
+  EXPECT_EQ(table_part(h.data.bytes("csv")), table_part(r.data.bytes("csv")));
 }
 
 TEST(Figures, ExportsArePngPdfSvgAndCsvOfTheArtifact) {
