@@ -198,6 +198,10 @@ io::Schema build() {
   s.add(real("fig4.height", 4.4, "in", open_closed(0.0, 20.0),
              "Fig. 4 height (two panels: F_Y, then F_Y / (mu_b m g))"));
   s.add(real("figA1.height", 2.4, "in", open_closed(0.0, 20.0), "Fig. A.1 height"));
+  s.add(real("figvt.width", 7.0, "in", open_closed(0.0, 20.0),
+             "width of the V(t) sheet (two columns of a page; its height follows the grid)"));
+  s.add(integer("figvt.windows", 40, "1", closed(4, 1000),
+                "windows per run over which the V(t) sheet averages the speed"));
   s.add(real("figlift.height", 4.8, "in", open_closed(0.0, 20.0),
              "height of the lift figure (two panels: spacing, then packing fraction)"));
   // --- figures 5-9 (the stresses of the first stress_fields point; sigma* = sigma/(F_drag/(pi d)))

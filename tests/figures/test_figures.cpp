@@ -365,3 +365,48 @@ TEST(Figures, LiftFigureAveragesTheOuterIntrudersAndLeavesOutOneIntruder) {
 
 }  // namespace
 }  // namespace granudrag::figures
+
+namespace granudrag::figures {
+namespace {
+
+// The V(t) sheet: window means of the lead intruder's speed over its run,
+// flagged where the steady V averages. A pair that moves at 0.01 d/t0 for
+// 400 t0 and 0.03 d/t0 after: the windows read 0.01, then 0.03.
+TEST(Figures, VtSheetAveragesTheRunInWindows) {
+  auto make = [](const std::string& name) {
+    const bool is_drag = name.rfind("drag:", 0) == 0;
+    const std::string point = name.substr(name.find(':') + 1);
+    io::ArtifactData d = fig2_input(point);
+    if (!is_drag) {
+      d.put_scalar("duration", 1000.0, "sqrt(m/k_n)", "");
+      d.put_scalar("transient", 500.0, "sqrt(m/k_n)", "");
+      return d;
+    }
+    io::ArtifactData drag;
+    std::vector<double> t, x;
+    for (int i = 0; i <= 1000; ++i) {
+      t.push_back(double(i));
+      const double xi = i <= 400 ? 0.01 * i : 4.0 + 0.03 * (i - 400);
+      x.push_back(xi);  // lead intruder
+      x.push_back(xi);  // the other one
+    }
+    drag.put("time", t, "sqrt(m/k_n)", "");
+    drag.put("intruder_x", x, "d", "", {1001, 2});
+    return drag;
+  };
+  pipeline::StageResult r = run_stage(figvt_stage(), config(), make);
+  Table t = Table::load(r.data);
+  ASSERT_EQ(t.rows(), 6u * 40u);  // 6 points, 40 windows each (figvt.windows)
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    const double tm = t["t"].values[i], v = t["V_window"].values[i];
+    if (tm < 390) {
+      EXPECT_NEAR(v, 0.01, 1e-12) << tm;
+    } else if (tm > 410) {
+      EXPECT_NEAR(v, 0.03, 1e-12) << tm;
+    }
+    EXPECT_EQ(t["in_average"].values[i], tm >= 500 ? 1.0 : 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace granudrag::figures

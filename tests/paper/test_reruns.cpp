@@ -163,9 +163,10 @@ TEST(Reruns, NewForceRunsOnlyItsDragAndWhatDependsOnIt) {
   Result r = run(w, cfg);
   ASSERT_EQ(r.code, 0) << r.output;
   // figA1 draws the Delta = 20d two-intruder points beside the three-intruder
-  // ones; figlift draws the lift of every two-intruder point.
+  // ones; figlift draws the lift of every two-intruder point, figvt the V(t)
+  // of every point.
   const std::set<std::string> expected = {"drag[drag.force=0.03]", "steady[drag.force=0.03]",
-                                          "fig2", "figA1", "figlift"};
+                                          "fig2", "figA1", "figlift", "figvt"};
   EXPECT_EQ(computed(r.output), expected) << "computed:\n" << show(computed(r.output));
 }
 
