@@ -21,6 +21,7 @@ const pipeline::Stage& figA1_stage();
 // Beyond the paper's figures: what a reader looks for beside them.
 const pipeline::Stage& figlift_stage();
 const pipeline::Stage& figvt_stage();
+const pipeline::Stage& figresid_stage();
 
 // Every figure stage, in figure order.
 const std::vector<const pipeline::Stage*>& figure_stages();

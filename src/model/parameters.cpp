@@ -198,6 +198,10 @@ io::Schema build() {
   s.add(real("fig4.height", 4.4, "in", open_closed(0.0, 20.0),
              "Fig. 4 height (two panels: F_Y, then F_Y / (mu_b m g))"));
   s.add(real("figA1.height", 2.4, "in", open_closed(0.0, 20.0), "Fig. A.1 height"));
+  s.add(real("figresid.width", 5.0, "in", open_closed(0.0, 20.0),
+             "width of the residual maps (three columns: simulation, Airy, difference)"));
+  s.add(real("figresid.half_size", 25.0, "d", positive(),
+             "the residual maps show |x|, |y| <= this (the fit's region)"));
   s.add(real("figvt.width", 7.0, "in", open_closed(0.0, 20.0),
              "width of the V(t) sheet (two columns of a page; its height follows the grid)"));
   s.add(integer("figvt.windows", 40, "1", closed(4, 1000),

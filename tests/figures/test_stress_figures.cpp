@@ -6,13 +6,12 @@
 // known field where it must be, filled and open markers.
 #include <gtest/gtest.h>
 
-#include "figure_test_support.h"
-
 #include <cmath>
 #include <functional>
 #include <memory>
 #include <numbers>
 
+#include "figure_test_support.h"
 #include "figures/figure_stage.h"
 #include "figures/figures.h"
 #include "figures/stress_figures.h"
@@ -24,10 +23,10 @@ using namespace granudrag::figures;
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kF = 0.012;            // F_drag of the synthetic stress artifact
-constexpr double kUnit = kF / kPi;      // F_drag/(pi d)
+constexpr double kF = 0.012;        // F_drag of the synthetic stress artifact
+constexpr double kUnit = kF / kPi;  // F_drag/(pi d)
 constexpr double kDelta = 20.0, kD = 10.0;
-constexpr int kK = 32;                  // ring points
+constexpr int kK = 32;  // ring points
 
 using granudrag::testing::NullProgress;
 
@@ -67,7 +66,9 @@ std::vector<double> field(const std::function<double(double, double)>& f) {
     for (double x : grid_x()) v.push_back(f(x, y) * kUnit);
   return v;
 }
-double theta(int k) { return -kPi + (k + 0.5) * 2.0 * kPi / kK; }
+double theta(int k) {
+  return -kPi + (k + 0.5) * 2.0 * kPi / kK;
+}
 
 io::ArtifactData stress_artifact() {
   io::ArtifactData d;
@@ -92,7 +93,8 @@ io::ArtifactData stress_artifact() {
   d.put("surface/upper/rr", rr, "k_n", "");
   d.put("surface/upper/rt", rt, "k_n", "");
   d.put("surface/upper/tt", tt, "k_n", "");
-  for (const char* c : {"rr", "rt", "tt", "yy"}) d.put(std::string("surface/upper/") + c + "_err", err, "k_n", "");
+  for (const char* c : {"rr", "rt", "tt", "yy"})
+    d.put(std::string("surface/upper/") + c + "_err", err, "k_n", "");
   d.put("surface/upper/x", x, "d", "");
   d.put("surface/upper/y", y, "d", "");
   d.put("surface/upper/yy", yy, "k_n", "");
@@ -102,6 +104,7 @@ io::ArtifactData stress_artifact() {
   // Symmetric part (xy + yx)/2 = 0.01 x.
   d.put("field/sigma_xy", field([](double x, double) { return 0.02 * x; }), "k_n", "");
   d.put("field/sigma_yx", field([](double, double) { return 0.0; }), "k_n", "");
+  d.put("field/sigma_yy", field([](double, double y) { return 0.004 * y; }), "k_n", "");
   return d;
 }
 
@@ -141,9 +144,14 @@ io::ArtifactData fit_artifact() {
                ? std::nan("")
                : v;
   };
-  d.put("airy/sigma_xx", field([&](double x, double y) { return outside(x, y, 0.003 * y); }), "k_n", "");
-  d.put("airy/sigma_xy", field([&](double x, double y) { return outside(x, y, -0.002 * x); }), "k_n", "");
-  d.put("two_term/sigma_xy", field([&](double x, double y) { return outside(x, y, 0.01 * x); }), "k_n", "");
+  d.put("airy/sigma_xx", field([&](double x, double y) { return outside(x, y, 0.003 * y); }), "k_n",
+        "");
+  d.put("airy/sigma_xy", field([&](double x, double y) { return outside(x, y, -0.002 * x); }),
+        "k_n", "");
+  d.put("airy/sigma_yy", field([&](double x, double y) { return outside(x, y, 0.001 * y); }), "k_n",
+        "");
+  d.put("two_term/sigma_xy", field([&](double x, double y) { return outside(x, y, 0.01 * x); }),
+        "k_n", "");
   return d;
 }
 
@@ -152,8 +160,8 @@ pipeline::StageResult run_stage(const pipeline::Stage& stage, const io::Config& 
   std::map<std::string, const io::ArtifactData*> inputs;
   std::vector<std::string> order;
   for (const auto& in : stage.inputs(cfg)) {
-    keep.push_back(std::make_unique<io::ArtifactData>(in.stage == "fit" ? fit_artifact()
-                                                                         : stress_artifact()));
+    keep.push_back(
+        std::make_unique<io::ArtifactData>(in.stage == "fit" ? fit_artifact() : stress_artifact()));
     inputs[in.name] = keep.back().get();
     order.push_back(in.name);
   }
@@ -202,7 +210,8 @@ TEST(StressFigures, RegisteredWithTheirOwnKeysAndInputs) {
   ASSERT_EQ(in9.size(), 1u);
   EXPECT_EQ(in9[0].stage, "stress");
   // Without the experiment: no inputs, and run() says what is missing.
-  const io::Config bare = io::parse_config("figures:\n  dpi: 300\n", "bare.yaml", model::paper_schema());
+  const io::Config bare =
+      io::parse_config("figures:\n  dpi: 300\n", "bare.yaml", model::paper_schema());
   EXPECT_TRUE(fig5_stage().inputs(bare).empty());
   EXPECT_THROW(run_stage(fig5_stage(), bare), std::runtime_error);
 }
@@ -407,6 +416,43 @@ TEST(StressFigures, ContourLevelsAreDistinguishable) {
   EXPECT_DOUBLE_EQ(neg_big.width, big.width);  // one magnitude, one weight
   EXPECT_GT(small.color.r, big.color.r);       // the smaller level lighter
   EXPECT_EQ(big.color.r, 0.0f);
+}
+
+}  // namespace
+}  // namespace granudrag::figures
+
+namespace granudrag::figures {
+namespace {
+
+// The residual maps: simulation - Airy at every node, per component, NaN
+// inside the intruders (where the Airy field is undefined).
+TEST(StressFigures, ResidualIsSimulationMinusAiry) {
+  pipeline::StageResult r = run_stage(figresid_stage(), config());
+  Table t = Table::load(r.data);
+  ASSERT_GT(t.rows(), 100u);
+  int nan = 0;
+  for (std::size_t i = 0; i < t.rows(); ++i)
+    for (const char* c : {"xx", "xy", "yy"}) {
+      const std::string k = c;
+      const double sim = t["sigma_" + k + "_sim"].values[i],
+                   airy = t["sigma_" + k + "_airy"].values[i];
+      const double res = t["sigma_" + k + "_residual"].values[i];
+      if (std::isnan(airy)) {
+        EXPECT_TRUE(std::isnan(res));
+        ++nan;
+        continue;
+      }
+      EXPECT_NEAR(res, sim - airy, 1e-12 * (1 + std::abs(sim)));
+    }
+  EXPECT_GT(nan, 0);
+  // sigma*_yy: simulation 0.004 y, Airy 0.001 y (field() gives them in units
+  // of F_drag/(pi d)): the residual is 0.003 y.
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    const double res = t["sigma_yy_residual"].values[i];
+    if (!std::isnan(res)) {
+      EXPECT_NEAR(res, 0.003 * t["y"].values[i], 1e-12);
+    }
+  }
 }
 
 }  // namespace
