@@ -53,6 +53,17 @@ experiments:
         max_probes: 4
     grid:
       pack.seed: [1]
+  yield_delta:            # Delta = 15d: the same task as fig4_yield's search
+    target: yield
+    fixed:
+      drag:
+        min_time: 1000.0
+        max_time: 4000.0
+      yield:
+        relative_width: 0.5
+        max_probes: 4
+    grid:
+      scene.Delta: [15.0, 20.0]
   figA1_three:
     target: steady
     fixed:

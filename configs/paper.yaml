@@ -116,6 +116,15 @@ experiments:
         max_time: 16000.0
     grid:
       pack.seed: [1, 2, 3, 4]
+  yield_delta:
+    description: "F_Y against Delta at mu_b = 0.2 (Sec. 3.1: almost unchanged); Delta = 15d is fig4_yield's search"
+    target: yield
+    fixed:
+      drag:                # as fig4_yield
+        min_time: 4000.0
+        max_time: 16000.0
+    grid:
+      scene.Delta: [12.0, 15.0, 20.0, 30.0]
   figA1_three:
     description: "Fig. A.1: two against three intruders at Delta = 20d, phi = 0.80"
     target: steady

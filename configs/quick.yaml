@@ -50,6 +50,16 @@ experiments:
         relative_width: 0.2
     grid:
       pack.seed: [1]
+  yield_delta:             # Delta = 15d: the same task as fig4_yield's mu_b = 0.2 search
+    target: yield
+    fixed:
+      drag:
+        min_time: 4000.0
+        max_time: 6000.0
+      yield:
+        relative_width: 0.2
+    grid:
+      scene.Delta: [15.0, 20.0]
   figA1_three:
     target: steady
     fixed:

@@ -22,6 +22,7 @@ const pipeline::Stage& figA1_stage();
 const pipeline::Stage& figlift_stage();
 const pipeline::Stage& figvt_stage();
 const pipeline::Stage& figresid_stage();
+const pipeline::Stage& figfyd_stage();
 
 // Every figure stage, in figure order.
 const std::vector<const pipeline::Stage*>& figure_stages();

@@ -581,35 +581,75 @@ class ReportBuilder {
       c.cost = compute_cost(used, store_);
     }
 
-    // Independent of Delta: yield searches at several Delta and one mu_b.
+    // Independent of Delta: yield searches at several Delta and one mu_b, on
+    // the base packing; the same search on other packings (at one Delta)
+    // gives the spread that a change with Delta is held against, since one
+    // search's bracket (a few per cent) is narrower than the packings' spread.
     ReportRow& d = add("yield.delta_independent", "F_Y nearly independent of Δ (yield searches)",
                        "almost unchanged for Δ (Sec. 3.1, Fig. 2)", kNoValue, n);
     std::map<double, std::vector<const Task*>> by_mu_b;  // yield tasks of every Delta
     for (const auto& t : graph_.tasks())
       if (t->stage->name() == "yield") by_mu_b[t->config.real("bottom.mu_b")].push_back(t.get());
+    const auto base_seed = config_.integer("pack.seed");
     bool several = false;
     for (auto& [mu_b, ts] : by_mu_b) {
       std::set<double> deltas;
-      for (const Task* t : ts) deltas.insert(t->config.real("scene.Delta"));
+      for (const Task* t : ts)
+        if (t->config.integer("pack.seed") == base_seed)
+          deltas.insert(t->config.real("scene.Delta"));
       if (deltas.size() < 2) continue;
       several = true;
       std::vector<std::string> parts;
       std::vector<const Task*> used;
-      double lo = -INFINITY, hi = INFINITY;
+      std::vector<double> mids;                     // base packing, one per Delta
+      std::map<double, std::vector<double>> seeds;  // Delta -> midpoints over packings
       for (const Task* t : ts) {
         auto p = yield_point(t);
         if (!p || !std::isfinite(p->F_lo) || !std::isfinite(p->F_hi)) continue;
-        parts.push_back("Δ = " + sig(p->delta) + "d: " + bracket_text(p->F_lo, p->F_hi, 3));
-        lo = std::max(lo, p->F_lo);
-        hi = std::min(hi, p->F_hi);
+        const double mid = 0.5 * (p->F_lo + p->F_hi);
+        seeds[p->delta].push_back(mid);
         used.push_back(t);
+        if (t->config.integer("pack.seed") != base_seed) continue;
+        parts.push_back("Δ = " + sig(p->delta) + "d: " + bracket_text(p->F_lo, p->F_hi, 3));
+        mids.push_back(mid);
       }
-      if (used.size() < 2) {
+      if (mids.size() < 2) {
         d.verdict = not_computed("fewer than two of its searches cached");
         break;
       }
-      d.ours = "μ_b = " + sig(mu_b) + ": " + join(parts, "; ");
-      d.verdict = lo <= hi ? "agrees (brackets overlap)" : "differs: brackets do not overlap";
+      auto sd = [](const std::vector<double>& v) {
+        double m = 0, q = 0;
+        for (double x : v) m += x;
+        m /= double(v.size());
+        for (double x : v) q += (x - m) * (x - m);
+        return std::sqrt(q / double(v.size() - 1));
+      };
+      const std::vector<double>* packs = nullptr;
+      double packs_delta = 0;
+      for (const auto& [dl, v] : seeds)
+        if (v.size() >= 3 && (!packs || v.size() > packs->size())) {
+          packs = &v;
+          packs_delta = dl;
+        }
+      const double sd_delta = sd(mids);
+      d.ours = "μ_b = " + sig(mu_b) + ": " + join(parts, "; ") + "; sd over Δ " + sig(sd_delta, 2);
+      if (packs) {
+        const double sd_pack = sd(*packs);
+        d.ours += ", over " + std::to_string(packs->size()) +
+                  " packings at Δ = " + sig(packs_delta) + "d " + sig(sd_pack, 2);
+        d.verdict = sd_delta <= 2.0 * sd_pack
+                        ? "agrees: the change with Δ is within twice the packings' spread"
+                        : "differs: F_Y changes with Δ beyond twice the packings' spread";
+      } else {
+        double lo = -INFINITY, hi = INFINITY;
+        for (const Task* t : used) {
+          auto p = yield_point(t);
+          lo = std::max(lo, p->F_lo);
+          hi = std::min(hi, p->F_hi);
+        }
+        d.verdict = lo <= hi ? "agrees (brackets overlap)"
+                             : "differs: brackets do not overlap (no packing spread to compare)";
+      }
       d.cost = compute_cost(used, store_);
       break;
     }

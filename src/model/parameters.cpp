@@ -198,6 +198,7 @@ io::Schema build() {
   s.add(real("fig4.height", 4.4, "in", open_closed(0.0, 20.0),
              "Fig. 4 height (two panels: F_Y, then F_Y / (mu_b m g))"));
   s.add(real("figA1.height", 2.4, "in", open_closed(0.0, 20.0), "Fig. A.1 height"));
+  s.add(real("figfyd.height", 2.4, "in", open_closed(0.0, 20.0), "height of the F_Y-against-Delta figure"));
   s.add(real("figresid.width", 5.0, "in", open_closed(0.0, 20.0),
              "width of the residual maps (three columns: simulation, Airy, difference)"));
   s.add(real("figresid.half_size", 25.0, "d", positive(),

@@ -124,7 +124,9 @@ class ReportOnHandMadeCache : public ::testing::Test {
   void SetUp() override {
     graph = TaskGraph::build(config, {});
     size = &graph.add(*find_stage("size"), config);
-    yield = find_task(graph, "yield", [](const io::Config&) { return true; });
+    // The fig4 search (Delta = 15d); yield_delta adds one at 20d.
+    yield = find_task(graph, "yield",
+                      [](const io::Config& c) { return c.real("scene.Delta") == 15.0; });
     auto two_intruders_at = [](double phi, double force) {
       return [=](const io::Config& c) {
         return c.integer("scene.N_intruder") == 2 && c.real("scene.Delta") == 20.0 &&
