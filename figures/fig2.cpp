@@ -129,17 +129,12 @@ class Fig2Stage final : public FigureStage {
       b.series = sorted;
       for (auto& p : b.points) p.series = rank[std::size_t(p.series)];
     }
-    auto phi_text = [](double phi) {
-      char t[32];
-      std::snprintf(t, sizeof t, "%.2f", phi);
-      return std::string(t);
-    };
     const bool two_panels = b.series.size() > 1;
     for (auto& ser : a.series)
       if (ser.n_intruder == 2)
         ser.label = "\\Delta = " + number_text(ser.delta) + "d" +
-                    (ser.phi != def.phi ? ", \\varphi = " + phi_text(ser.phi) : "");
-    for (auto& ser : b.series) ser.label = "\\varphi = " + phi_text(ser.phi);
+                    (ser.phi != def.phi ? ", \\varphi = " + fv_phi_text(ser.phi) : "");
+    for (auto& ser : b.series) ser.label = "\\varphi = " + fv_phi_text(ser.phi);
 
     const bool log = ctx.string("fig2.axes") == "log";
     FvAxes axes = fv_axes_for({&a, &b}, curve);
@@ -151,7 +146,7 @@ class Fig2Stage final : public FigureStage {
       FvAxes axes_a = axes, axes_b = axes;
       axes_a.state_keys = false;  // (b) explains the markings for both
       axes_b.notes = {"bars: \\pm1 s.e., mostly inside the markers"};
-      axes_a.tag = "(a) \\varphi = " + phi_text(def.phi);
+      axes_a.tag = "(a) \\varphi = " + fv_phi_text(def.phi);
       axes_a.subtitle = eq4_text;
       axes_b.tag = "(b) \\Delta = " + number_text(def.delta) + "d";
       PlotFrame fa = draw_fv(canvas, {all.x0, all.y0, all.x1, mid - 2.0}, a, curve, axes_a);

@@ -118,10 +118,7 @@ class FigLiftStage final : public FigureStage {
       f_lo = 0.0;
       f_hi = 0.05;
     }
-    const double span = std::max(f_hi - f_lo, 0.1 * std::max(f_hi, 1e-12));
-    const double fs = nice_step(f_lo - 0.1 * span, f_hi + 0.1 * span, 5);
-    const double x_lo = std::max(0.0, std::floor((f_lo - 0.1 * span) / fs + 1e-9) * fs);
-    const double x_hi = std::ceil((f_hi + 0.1 * span) / fs - 1e-9) * fs;
+    const auto [x_lo, x_hi] = fv_force_range(f_lo, f_hi);
     // Each panel's own L/F range (zero included), with room for the legend.
     auto range = [](const std::vector<Series>& series, double legend_lines) {
       double lo = 0.0, hi = 0.0;
@@ -174,11 +171,8 @@ class FigLiftStage final : public FigureStage {
           label = "three, \\Delta = " + number_text(s.delta) + "d";
         else if (by_delta)
           label = "\\Delta = " + number_text(s.delta) + "d";
-        else {
-          char t[32];
-          std::snprintf(t, sizeof t, "%.2f", s.phi);
-          label = std::string("\\varphi = ") + t;
-        }
+        else
+          label = "\\varphi = " + fv_phi_text(s.phi);
         legend.push_back({label, m, std::nullopt});
       }
       p.draw_axes();
@@ -190,16 +184,15 @@ class FigLiftStage final : public FigureStage {
       p.legend(legend, Corner::top_left);
       PlotFrame::of(p, canvas, false, false).store(out.extra, store_as);
     };
-    char phi_text[32];
-    std::snprintf(phi_text, sizeof phi_text, "%.2f", def.phi);
+    const std::string phi_text = fv_phi_text(def.phi);
     if (two_panels) {
       const double mid = all.y0 + 0.5 * all.height();
-      draw({all.x0, all.y0, all.x1, mid - 2.0}, a, std::string("(a) \\varphi = ") + phi_text, true,
-           false, "lift");
+      draw({all.x0, all.y0, all.x1, mid - 2.0}, a, "(a) \\varphi = " + phi_text, true, false,
+           "lift");
       draw({all.x0, mid + 2.0, all.x1, all.y1}, b, "(b) \\Delta = " + number_text(def.delta) + "d",
            false, true, "lift_phi");
     } else {
-      draw(all, a, std::string("\\varphi = ") + phi_text, true, true, "lift");
+      draw(all, a, "\\varphi = " + phi_text, true, true, "lift");
     }
     out.files = figure_files(canvas);
     out.summary = {{"points", points.size()}, {"panels", two_panels ? 2 : 1}};

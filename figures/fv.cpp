@@ -193,6 +193,20 @@ double nice_ceiling(double v) {
 
 }  // namespace
 
+std::pair<double, double> fv_force_range(double f_min, double f_max) {
+  const double span = std::max(f_max - f_min, 0.1 * f_max);
+  const double step = nice_step(f_min - 0.1 * span, f_max + 0.1 * span, 5);
+  const double lo = std::floor((f_min - 0.1 * span) / step + 1e-9) * step;
+  const double hi = std::ceil((f_max + 0.1 * span) / step - 1e-9) * step;
+  return {std::max(lo, 0.0), hi};
+}
+
+std::string fv_phi_text(double phi) {
+  char t[32];
+  std::snprintf(t, sizeof t, "%.2f", phi);
+  return t;
+}
+
 FvAxes fv_axes_for(const std::vector<const FvData*>& panels, const std::optional<FvCurve>& curve) {
   double f_max = 0.0, f_min = INFINITY, v_max = 0.0;
   for (const FvData* d : panels)
@@ -206,13 +220,7 @@ FvAxes fv_axes_for(const std::vector<const FvData*>& panels, const std::optional
       if (curve->F[i] <= f_max * 1.05) v_max = std::max(v_max, curve->V[i]);
   FvAxes a;
   if (!(f_max > 0) || !std::isfinite(f_min)) return a;
-  // The forces' range with a margin of a tenth of it on each side, on the
-  // tick grid: no empty band between the axis origin and the data.
-  const double span = std::max(f_max - f_min, 0.1 * f_max);
-  const double step = nice_step(f_min - 0.1 * span, f_max + 0.1 * span, 5);
-  a.f_lo = std::floor((f_min - 0.1 * span) / step + 1e-9) * step;
-  a.f_hi = std::ceil((f_max + 0.1 * span) / step - 1e-9) * step;
-  if (a.f_lo < 0) a.f_lo = 0;
+  std::tie(a.f_lo, a.f_hi) = fv_force_range(f_min, f_max);
   a.v_hi = v_max > 0 ? nice_ceiling(v_max * 1.08) : 0.01;
   return a;
 }

@@ -104,6 +104,11 @@ struct FvAxes {
 };
 PlotFrame draw_fv(render::Canvas& canvas, const render::Rect& area, const FvData& data,
                   const std::optional<FvCurve>& curve, const FvAxes& axes);
+// A force axis over [f_min, f_max] with a tenth of the range as margin on
+// each side, on the tick grid and not below 0: no empty band from F = 0.
+std::pair<double, double> fv_force_range(double f_min, double f_max);
+// A packing fraction as labels print it: two decimals (0.80, not 0.8).
+std::string fv_phi_text(double phi);
 // The force range and V range draw_fv would choose for `data` (linear axes).
 FvAxes fv_axes_for(const std::vector<const FvData*>& panels, const std::optional<FvCurve>& curve);
 

@@ -104,8 +104,8 @@ std::vector<std::uint8_t> encode_png(const Image& image, int zlib_level) {
   return out;
 }
 
-void write_png(const Image& image, const std::string& path, int zlib_level) {
-  const std::vector<std::uint8_t> bytes = encode_png(image, zlib_level);
+void write_file_atomically(const std::string& path, const void* data, std::size_t size,
+                           const char* who) {
   namespace fs = std::filesystem;
   const fs::path target(path);
   if (target.has_parent_path()) fs::create_directories(target.parent_path());
@@ -115,11 +115,16 @@ void write_png(const Image& image, const std::string& path, int zlib_level) {
                        std::to_string(counter.fetch_add(1));
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error("write_png: cannot open " + tmp.string());
-    f.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-    if (!f) throw std::runtime_error("write_png: cannot write " + tmp.string());
+    if (!f) throw std::runtime_error(std::string(who) + ": cannot open " + tmp.string());
+    f.write(static_cast<const char*>(data), std::streamsize(size));
+    if (!f) throw std::runtime_error(std::string(who) + ": cannot write " + tmp.string());
   }
   fs::rename(tmp, target);
+}
+
+void write_png(const Image& image, const std::string& path, int zlib_level) {
+  const std::vector<std::uint8_t> bytes = encode_png(image, zlib_level);
+  write_file_atomically(path, bytes.data(), bytes.size(), "write_png");
 }
 
 namespace {

@@ -46,6 +46,11 @@ struct Image {
 
 // PNG bytes of the image (throws std::runtime_error on failure).
 std::vector<std::uint8_t> encode_png(const Image& image, int zlib_level = 6);
+// Writes `size` bytes to path through a temporary file beside it (unique per
+// process and call) and a rename, creating the folder: a reader sees the
+// whole file or none. Throws std::runtime_error naming `who`.
+void write_file_atomically(const std::string& path, const void* data, std::size_t size,
+                           const char* who);
 // Atomic write (temporary file + rename). Throws std::runtime_error.
 void write_png(const Image& image, const std::string& path, int zlib_level = 6);
 // Throws std::runtime_error when the file is missing or not a PNG.

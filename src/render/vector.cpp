@@ -8,13 +8,8 @@
 #include <ft2build.h>
 #include FT_FREETYPE_H
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -465,19 +460,7 @@ std::string vector_bytes(const VectorList& page, VectorFormat format,
 
 void write_vector(const VectorList& page, VectorFormat format, const std::string& path) {
   const std::string bytes = vector_bytes(page, format, {});
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  if (target.has_parent_path()) fs::create_directories(target.parent_path());
-  static std::atomic<unsigned long> counter{0};
-  const fs::path tmp = target.string() + ".tmp." + std::to_string(long(::getpid())) + "." +
-                       std::to_string(counter.fetch_add(1));
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error("write_vector: cannot open " + tmp.string());
-    f.write(bytes.data(), std::streamsize(bytes.size()));
-    if (!f) throw std::runtime_error("write_vector: cannot write " + tmp.string());
-  }
-  fs::rename(tmp, target);
+  write_file_atomically(path, bytes.data(), bytes.size(), "write_vector");
 }
 
 }  // namespace granudrag::render
