@@ -9,6 +9,15 @@ drag:
   max_time: 2000.0
   min_time: 1000.0
   target_rel_error: 0.1
+figchain:
+  forces: [0.012, 0.05]   # the stress_fields run (stuck) and the fig2_delta point (moving)
+frames:
+  count: 6               # a short movie: the encoder and the frames, not the film
+  interval: 20.0
+movie:
+  force: 0.05
+  width: 3.4
+  dpi: 72.0
 experiments:
   fig2_delta:
     target: steady

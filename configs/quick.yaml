@@ -8,6 +8,12 @@ drag:
   min_time: 5000.0
   max_time: 8000.0
   target_rel_error: 0.05
+figchain:
+  forces: [0.016, 0.035]  # the stress_fields run (stuck) and a fig2_delta point (moving)
+frames:
+  count: 60
+movie:
+  force: 0.035
 experiments:
   fig2_delta:
     target: steady

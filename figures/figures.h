@@ -23,6 +23,8 @@ const pipeline::Stage& figlift_stage();
 const pipeline::Stage& figvt_stage();
 const pipeline::Stage& figresid_stage();
 const pipeline::Stage& figfyd_stage();
+const pipeline::Stage& figchain_stage();
+const pipeline::Stage& movie_stage();
 
 // Every figure stage, in figure order.
 const std::vector<const pipeline::Stage*>& figure_stages();

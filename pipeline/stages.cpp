@@ -11,6 +11,8 @@ static std::vector<const Stage*>& registry() {
                                                      &stages::equilibrate_stage(),
                                                      &stages::drag_stage(),
                                                      &stages::steady_stage(),
+                                                     &stages::contacts_stage(),
+                                                     &stages::frames_stage(),
                                                      &stages::yield_stage(),
                                                      &stages::stress_stage(),
                                                      &stages::fit_stage()};

@@ -10,6 +10,7 @@ packages=(
   libyaml-cpp-dev libgtest-dev libcli11-dev libssl-dev nlohmann-json3-dev
   libfreetype-dev fonts-dejavu-core libbenchmark-dev hdf5-tools
   libcairo2-dev librsvg2-bin poppler-utils
+  libavformat-dev libavcodec-dev libavutil-dev libswscale-dev ffmpeg
 )
 
 missing=()

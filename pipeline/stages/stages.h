@@ -10,6 +10,8 @@ const Stage& pack_stage();
 const Stage& equilibrate_stage();
 const Stage& drag_stage();
 const Stage& steady_stage();
+const Stage& contacts_stage();
+const Stage& frames_stage();
 const Stage& yield_stage();
 const Stage& stress_stage();
 const Stage& fit_stage();

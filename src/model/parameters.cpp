@@ -104,6 +104,11 @@ io::Schema build() {
                 "pairs of position snapshots snapshot_gap apart, taken after the run stops"));
   s.add(real("drag.snapshot_gap", 50.0, "sqrt(m/k_n)", positive(),
              "time between the two snapshots of a pair (Fig. 3: 50)"));
+  // --- the trajectory behind the drag movie
+  s.add(integer("frames.count", 150, "1", closed(1, 10000),
+                "frames recorded after a drag run's end (frame 0 is its final state)"));
+  s.add(real("frames.interval", 20.0, "sqrt(m/k_n)", open_closed(0.0, 1e5),
+             "time between frames"));
   // --- steady state and yield (Sec. 3.1)
   s.add(choice("steady.truncation", "mser5", {"mser5", "chodera"},
                "transient removal: MSER-5 (White 1997) or Chodera's rule (2016)"));
@@ -207,6 +212,26 @@ io::Schema build() {
              "width of the V(t) sheet (two columns of a page; its height follows the grid)"));
   s.add(integer("figvt.windows", 40, "1", closed(4, 1000),
                 "windows per run over which the V(t) sheet averages the speed"));
+  s.add(real("movie.force", 3.0e-2, "k_n d", positive(),
+             "F_drag of the drag movie's run (moving at the config's Delta and phi)"));
+  s.add(real("movie.width", 6.0, "in", open_closed(0.0, 20.0),
+             "width of a movie frame (the whole box at true aspect ratio, a colour bar)"));
+  s.add(real("movie.dpi", 160.0, "1/in", closed(36.0, 600.0),
+             "pixels per inch of the movie frames (the poster PNG uses figures.dpi)"));
+  s.add(integer("movie.fps", 12, "1/s", closed(1, 120), "frames per second of playback"));
+  s.add(integer("movie.crf", 25, "1", closed(0, 51),
+                "x264 constant rate factor of the movie (lower: larger file, sharper)"));
+  s.add(real_list("figchain.forces", {1.6e-2, 3.0e-2}, "k_n d", positive(), 1,
+                  "F_drag of the force-chain panels (the paper's stuck pair at 1.6e-2, a moving one)"));
+  s.add(real("figchain.width", 7.0, "in", open_closed(0.0, 20.0),
+             "width of the force-chain figure (panels side by side; its height follows)"));
+  s.add(real("figchain.half_height", 30.0, "d", positive(),
+             "the force-chain panels show |y| <= this (the whole box width in x)"));
+  s.add(real("figchain.max_width", 2.0, "pt", positive(),
+             "line width of the largest normal force of the force-chain figure"));
+  s.add(real("figchain.force_scale", 0.0, "k_n d", non_negative(),
+             "normal force drawn figchain.max_width wide (linear below, capped above); 0: the "
+             "largest normal force over the panels"));
   s.add(real("figlift.height", 4.8, "in", open_closed(0.0, 20.0),
              "height of the lift figure (two panels: spacing, then packing fraction)"));
   // --- figures 5-9 (the stresses of the first stress_fields point; sigma* = sigma/(F_drag/(pi d)))

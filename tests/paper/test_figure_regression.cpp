@@ -50,8 +50,9 @@ const fs::path kOut = fs::path(GRANUDRAG_CI_PROFILE_DIR) / "out";
 const fs::path kReferenceRoot = fs::path(GRANUDRAG_SOURCE_DIR) / "figures" / "reference";
 const fs::path kFailureDir = fs::path(GRANUDRAG_BINARY_DIR) / "figure-regression";
 
-const char* const kFigures[] = {"fig1", "fig2", "fig3",  "fig4",    "fig5",  "fig6",     "fig7",
-                                "fig8", "fig9", "figA1", "figlift", "figvt", "figresid", "figfyd"};
+const char* const kFigures[] = {"fig1",     "fig2",   "fig3",     "fig4",  "fig5",    "fig6",
+                                "fig7",     "fig8",   "fig9",     "figA1", "figlift", "figvt",
+                                "figresid", "figfyd", "figchain", "movie"};
 
 bool updating() {
   const char* v = std::getenv("GRANUDRAG_UPDATE_REFERENCES");

@@ -3,7 +3,8 @@
 # program that renders example figures into build/render-demo/.
 granudrag_test(granudrag_render_tests
   SOURCES test_raster.cpp test_text.cpp test_colormap.cpp test_contour.cpp test_ticks.cpp
-          test_png.cpp test_stroke.cpp test_plot.cpp test_vector.cpp lsan_suppressions.cpp
+          test_png.cpp test_stroke.cpp test_plot.cpp test_vector.cpp test_movie.cpp
+          lsan_suppressions.cpp
   LIBS granudrag_render
   LABELS render)
 
