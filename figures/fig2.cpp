@@ -33,7 +33,7 @@ const std::vector<std::string> kExperiments = {"fig2_delta", "fig2_phi", "fig2_s
 class Fig2Stage final : public FigureStage {
  public:
   std::string name() const override { return "fig2"; }
-  int version() const override { return 14; }
+  int version() const override { return 15; }
   std::string description() const override {
     return "Fig. 2: V* against F*_drag for several Delta and phi, Eq. (4) for one intruder";
   }
@@ -99,6 +99,12 @@ class Fig2Stage final : public FigureStage {
                  "), m: " + (law.mean_mass ? "mean disk" : "small disk");
       out.extra.put("eq4/F_drag", curve->F, "k_n d", "Eq. (4) line: drag force");
       out.extra.put("eq4/V", curve->V, "d/sqrt(m/k_n)", "Eq. (4) line: steady speed");
+      out.curves.add("F_drag", "k_n d", "drag force of the Eq. (4) line").values = curve->F;
+      out.curves
+          .add("V_eq4", "d/sqrt(m/k_n)",
+               "Eq. (4) for one intruder, F = F_Y + c V^2, F_Y = " + number_text(F_Y) + " (" +
+                   F_Y_source + ")")
+          .values = curve->V;
     }
     out.extra.put_scalar("eq4/F_Y", F_Y, "k_n d", "F_Y of the Eq. (4) line (" + F_Y_source + ")");
     out.extra.put_scalar("eq4/coefficient", c, "k_n d / (d/sqrt(m/k_n))^2", "c in F = F_Y + c V^2");

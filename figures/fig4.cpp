@@ -40,7 +40,7 @@ int status_code(const std::string& s) {
 class Fig4Stage final : public FigureStage {
  public:
   std::string name() const override { return "fig4"; }
-  int version() const override { return 6; }
+  int version() const override { return 7; }
   std::string description() const override {
     return "Fig. 4: yield force F_Y against mu_b with F_Y = 9.2e2 mu_b m g";
   }
@@ -149,6 +149,13 @@ class Fig4Stage final : public FigureStage {
     p.fit_into(area_a);
     const double lx[2] = {0.0, x_hi};
     const double paper_y[2] = {0.0, kPaperSlope * x_hi * g};
+    out.curves.add("mu_b", "1", "ends of the drawn lines").values = {0.0, x_hi};
+    out.curves.add("F_Y_paper", "k_n d", "the paper's F_Y = 9.2e2 mu_b m g").values = {paper_y[0],
+                                                                                       paper_y[1]};
+    out.curves
+        .add("F_Y_fit", "k_n d",
+             "least-squares F_Y = s mu_b m g through 0 over the bracketed points (fit_slope)")
+        .values = {0.0, slope * x_hi * g};
     const Stroke dashed(colors::black, 0.8, Dash::dashed);
     p.line(lx, paper_y, dashed);
     const Stroke fit_stroke(colors::red, 0.8);

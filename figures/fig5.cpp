@@ -40,7 +40,7 @@ class Fig5Stage final : public StressFigureStage {
  public:
   Fig5Stage() : StressFigureStage(kNeedFit | kNeedStress) {}
   std::string name() const override { return "fig5"; }
-  int version() const override { return 5; }
+  int version() const override { return 6; }
   std::string description() const override {
     return "Fig. 5: surface stresses of the upper intruder against vartheta with their order-8 "
            "Fourier series";
@@ -100,6 +100,12 @@ class Fig5Stage final : public StressFigureStage {
                     std::string("order-8 series of sigma*_") + kComp[q]);
     out.extra.put_scalar("sigma_unit", unit, "k_n", "F_drag/(pi d) used for sigma*");
     out.extra.set_attribute("point", in.point);
+    out.curves.add("theta", "1", "vartheta of the drawn Fourier-series lines").values = lt;
+    for (int q = 0; q < 3; ++q)
+      out.curves
+          .add(std::string("series_") + kComp[q], "1",
+               std::string("order-8 Fourier series of sigma*_") + kComp[q] + " (Eq. (8) fit)")
+          .values = lv[q];
 
     // y range: data, bars and lines, with head room for the legend.
     std::vector<double> all;

@@ -28,13 +28,14 @@ class Fig7Stage final : public StressFigureStage {
  public:
   Fig7Stage() : StressFigureStage(kNeedFit | kNeedStress) {}
   std::string name() const override { return "fig7"; }
-  int version() const override { return 5; }
+  int version() const override { return 6; }
   std::string description() const override {
     return "Fig. 7: sigma_xx and sigma_xy of the simulation and of the fitted Airy function";
   }
 
   FigureOutput make(const pipeline::StageContext& ctx) const override {
-    const PageStyle page = page_style(ctx);
+    PageStyle page = page_style(ctx);
+    page.width_in = ctx.real("fig7.width");
     const StressArtifacts in = artifacts(ctx);
     const io::ArtifactData& st = *in.stress;
     const io::ArtifactData& fit = *in.fit;
@@ -93,7 +94,8 @@ class Fig7Stage final : public StressFigureStage {
 
  protected:
   std::vector<std::string> figure_keys() const override {
-    return {"fig7.half_size", "fig7.levels_xx", "fig7.levels_xy", "fig7.vmax_xx", "fig7.vmax_xy"};
+    return {"fig7.width",     "fig7.half_size", "fig7.levels_xx",
+            "fig7.levels_xy", "fig7.vmax_xx",   "fig7.vmax_xy"};
   }
 };
 

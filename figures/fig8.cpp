@@ -24,13 +24,14 @@ class Fig8Stage final : public StressFigureStage {
  public:
   Fig8Stage() : StressFigureStage(kNeedFit | kNeedStress) {}
   std::string name() const override { return "fig8"; }
-  int version() const override { return 5; }
+  int version() const override { return 6; }
   std::string description() const override {
     return "Fig. 8: sigma_xy of the two-term Airy function (E = -F/(pi d), B1 = F/(pi d))";
   }
 
   FigureOutput make(const pipeline::StageContext& ctx) const override {
-    const PageStyle page = page_style(ctx);
+    PageStyle page = page_style(ctx);
+    page.width_in = ctx.real("fig8.width");
     const StressArtifacts in = artifacts(ctx);
     const io::ArtifactData& st = *in.stress;
     const double unit = stress_unit(st), scale = 1.0 / unit;
@@ -66,7 +67,7 @@ class Fig8Stage final : public StressFigureStage {
 
  protected:
   std::vector<std::string> figure_keys() const override {
-    return {"fig8.half_size", "fig8.levels", "fig8.vmax"};
+    return {"fig8.width", "fig8.half_size", "fig8.levels", "fig8.vmax"};
   }
 };
 

@@ -25,7 +25,7 @@ constexpr double kPaperYield = 1.8e-2;  // k_n d at mu_b = 0.2 (Sec. 3.1)
 class FigFydStage final : public FigureStage {
  public:
   std::string name() const override { return "figfyd"; }
-  int version() const override { return 2; }
+  int version() const override { return 3; }
   std::string description() const override {
     return "F_Y against Delta (one search per Delta), with the spread over packings";
   }
@@ -105,6 +105,9 @@ class FigFydStage final : public FigureStage {
     if (paper_line) {
       const double lx[2] = {p.x_lo(), p.x_hi()}, ly[2] = {kPaperYield, kPaperYield};
       p.line(lx, ly, dashed);
+      out.curves.add("Delta", "d", "ends of the drawn line").values = {lx[0], lx[1]};
+      out.curves.add("F_Y_paper", "k_n d", "the paper's F_Y = 1.8e-2 at mu_b = 0.2 (Sec. 3.1)")
+          .values = {ly[0], ly[1]};
     }
     Marker m;
     m.shape = MarkerShape::circle;

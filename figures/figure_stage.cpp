@@ -69,24 +69,24 @@ std::string Table::csv() const {
   return out;
 }
 
-void Table::store(io::ArtifactData& out) const {
+void Table::store(io::ArtifactData& out, const std::string& prefix) const {
   std::string order;
   const std::size_t n = rows();
   for (const auto& c : columns_) {
     if (c.values.size() != n) throw std::logic_error("table: column " + c.name + " is short");
-    out.put("table/" + c.name, c.values, c.unit, c.description);
+    out.put(prefix + "/" + c.name, c.values, c.unit, c.description);
     order += (order.empty() ? "" : ",") + c.name;
   }
-  out.set_attribute("table_columns", order);
+  out.set_attribute(prefix + "_columns", order);
 }
 
-Table Table::load(const io::ArtifactData& in) {
+Table Table::load(const io::ArtifactData& in, const std::string& prefix) {
   Table t;
-  std::stringstream ss(in.attribute("table_columns"));
+  std::stringstream ss(in.attribute(prefix + "_columns"));
   std::string name;
   while (std::getline(ss, name, ',')) {
     if (name.empty()) continue;
-    const io::Dataset& d = in.dataset("table/" + name);
+    const io::Dataset& d = in.dataset(prefix + "/" + name);
     t.add(name, d.unit, d.description).values = d.f64;
   }
   return t;
@@ -172,12 +172,19 @@ pipeline::StageResult FigureStage::run(const pipeline::StageContext& ctx) const 
   std::string inputs_text;
   for (const auto& n : ctx.input_names()) inputs_text += (inputs_text.empty() ? "" : "; ") + n;
   const std::string title = name() + ": " + description();
-  std::string csv = "# " + title + "\n# keys: " + keys_text + "\n# inputs (" +
-                    std::to_string(ctx.input_names().size()) + "): " + inputs_text + "\n";
-  csv += f.table.csv();
+  const std::string made_from = "\n# keys: " + keys_text + "\n# inputs (" +
+                                std::to_string(ctx.input_names().size()) + "): " + inputs_text +
+                                "\n";
+  std::string csv = "# " + title + made_from + f.table.csv();
   r.data.put_bytes("csv", std::vector<std::uint8_t>(csv.begin(), csv.end()),
                    "the table behind the figure as CSV, after '#' lines saying what it was made "
                    "from");
+  if (!f.curves.columns().empty()) {
+    f.curves.store(r.data, "curves");
+    const std::string ccsv = "# " + title + " -- the drawn curves" + made_from + f.curves.csv();
+    r.data.put_bytes("curves_csv", std::vector<std::uint8_t>(ccsv.begin(), ccsv.end()),
+                     "the curves the figure draws (formula, fit), sampled where drawn, as CSV");
+  }
   render::Image& img = f.files.image;
   img.text = {{"Title", title},
               {"Software", "granudrag"},
@@ -201,10 +208,12 @@ pipeline::StageResult FigureStage::run(const pipeline::StageContext& ctx) const 
 }
 
 std::vector<pipeline::ExportFile> FigureStage::exports(const io::ArtifactData& data) const {
-  return {{name() + ".png", data.bytes("png")},
-          {name() + ".pdf", data.bytes("pdf")},
-          {name() + ".svg", data.bytes("svg")},
-          {name() + ".csv", data.bytes("csv")}};
+  std::vector<pipeline::ExportFile> files = {{name() + ".png", data.bytes("png")},
+                                             {name() + ".pdf", data.bytes("pdf")},
+                                             {name() + ".svg", data.bytes("svg")},
+                                             {name() + ".csv", data.bytes("csv")}};
+  if (data.has("curves_csv")) files.push_back({name() + "_curves.csv", data.bytes("curves_csv")});
+  return files;
 }
 
 PageStyle page_style(const pipeline::StageContext& ctx) {

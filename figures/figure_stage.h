@@ -10,9 +10,11 @@
 //                    the PDF and SVG are vector pages (render/vector.h)
 //   csv              the table as CSV (header "name [unit]", shortest
 //                    round-trip decimals)
+//   curves/<column>, curves_csv   the drawn curves (a formula, a fit), when
+//                    the figure has any
 // plus whatever extra datasets the figure adds (curves drawn from a formula).
-// exports() publishes <name>.png, .pdf, .svg and .csv into the run's output
-// folder.
+// exports() publishes <name>.png, .pdf, .svg and .csv (and <name>_curves.csv)
+// into the run's output folder.
 //
 // Its keys are the shared style keys (figures.dpi, figures.width), the
 // figure's own style keys, and every key that shapes its input list or its
@@ -55,10 +57,11 @@ class Table {
   void row(std::initializer_list<double> values);
   // CSV text; throws std::logic_error when the columns differ in length.
   std::string csv() const;
-  // Stores every column as table/<name> and the order as `table_columns`.
-  void store(io::ArtifactData& out) const;
+  // Stores every column as <prefix>/<name> and the order as the attribute
+  // <prefix>_columns.
+  void store(io::ArtifactData& out, const std::string& prefix = "table") const;
   // Reads a table stored by store().
-  static Table load(const io::ArtifactData& in);
+  static Table load(const io::ArtifactData& in, const std::string& prefix = "table");
 
  private:
   std::vector<Column> columns_;
@@ -79,6 +82,10 @@ struct FigureFiles {
 // What a figure's make() returns.
 struct FigureOutput {
   Table table;
+  // The curves the figure draws from a formula or a fit (the Eq. (4) line,
+  // a fitted slope, a Fourier series), sampled where they were drawn, on
+  // one shared abscissa: exported as <name>_curves.csv beside the table.
+  Table curves;
   FigureFiles files;
   io::ArtifactData extra;  // further datasets (curves), stored beside the table
   nlohmann::json summary = nlohmann::json::object();

@@ -237,6 +237,8 @@ io::Schema build() {
   // --- figures 5-9 (the stresses of the first stress_fields point; sigma* = sigma/(F_drag/(pi d)))
   s.add(real("fig5.height", 2.6, "in", open_closed(0.0, 20.0), "Fig. 5 height"));
   s.add(real("fig6.height", 2.4, "in", open_closed(0.0, 20.0), "Fig. 6 height"));
+  s.add(real("fig7.width", 5.0, "in", open_closed(0.0, 20.0),
+             "Fig. 7 width (two columns of panels and a colour bar per row)"));
   s.add(real("fig7.half_size", 25.0, "d", positive(),
              "Fig. 7 panels show |x|, |y| <= this around the pair (true aspect ratio)"));
   s.add(real_list("fig7.levels_xx", {5.0e-2, 2.0e-3}, "1", Range{}, 0,
@@ -247,6 +249,8 @@ io::Schema build() {
              "Fig. 7(a) colour scale -vmax..vmax of sigma*_xx; 0: 99th percentile of |simulation|"));
   s.add(real("fig7.vmax_xy", 0.0, "1", non_negative(),
              "Fig. 7(b) colour scale of sigma*_xy; 0: 99th percentile of |simulation|"));
+  s.add(real("fig8.width", 4.2, "in", open_closed(0.0, 20.0),
+             "Fig. 8 width (one panel and its colour bar)"));
   s.add(real("fig8.half_size", 25.0, "d", positive(), "Fig. 8 shows |x|, |y| <= this"));
   s.add(real_list("fig8.levels", {3.0e-2, 1.0e-4, -1.0e-4, -3.0e-2}, "1", Range{}, 0,
                   "Fig. 8 contour levels of sigma*_xy (solid, dashed, dotted, dash-dot)"));

@@ -191,6 +191,14 @@ TEST(Figures, Fig2TableOrdersSeriesFlagsStuckAndFitsEq4) {
   const auto& lv = r.data.f64("eq4/V");
   EXPECT_DOUBLE_EQ(lv.front(), 0.0);
   EXPECT_NEAR(lv.back(), std::sqrt((lf.back() - r.data.scalar("eq4/F_Y")) / c), 1e-12);
+  // The line is in the curves table too, exported as fig2_curves.csv.
+  const figures::Table curves = figures::Table::load(r.data, "curves");
+  EXPECT_EQ(curves["F_drag"].values, lf);
+  EXPECT_EQ(curves["V_eq4"].values, lv);
+  const auto& ccsv = r.data.bytes("curves_csv");
+  const std::string curves_text(ccsv.begin(), ccsv.end());
+  EXPECT_EQ(curves_text.rfind("# fig2: ", 0), 0u);
+  EXPECT_NE(curves_text.find("\nF_drag [k_n d],V_eq4 [d/sqrt(m/k_n)]\n"), std::string::npos);
 
   // CSV: three '#' lines saying what the figure was made from (its keys and
   // inputs), then the header with units, one line per row, NaN spelled out.
@@ -315,11 +323,13 @@ TEST(Figures, ExportsArePngPdfSvgAndCsvOfTheArtifact) {
   const io::Config cfg = config();
   pipeline::StageResult r = run_stage(fig2_stage(), cfg, fig2_input);
   auto files = fig2_stage().exports(r.data);
-  ASSERT_EQ(files.size(), 4u);
+  ASSERT_EQ(files.size(), 5u);  // with the Eq. (4) line: its curves CSV
   EXPECT_EQ(files[0].name, "fig2.png");
   EXPECT_EQ(files[1].name, "fig2.pdf");
   EXPECT_EQ(files[2].name, "fig2.svg");
   EXPECT_EQ(files[3].name, "fig2.csv");
+  EXPECT_EQ(files[4].name, "fig2_curves.csv");
+  EXPECT_EQ(files[4].contents, r.data.bytes("curves_csv"));
   EXPECT_EQ(files[0].contents, r.data.bytes("png"));
   const auto& pdf = files[1].contents;
   const auto& svg = files[2].contents;

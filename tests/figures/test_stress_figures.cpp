@@ -238,6 +238,9 @@ TEST(StressFigures, Fig5TableIsSigmaStarWithTheFourierLines) {
   EXPECT_DOUBLE_EQ(lt.front(), -kPi);
   EXPECT_NEAR(lt.back(), kPi, 1e-15);
   EXPECT_NEAR(r.data.f64("series/rr").front(), 0.1, 1e-13);  // 0.2 + 0.1 cos(-pi)
+  const figures::Table curves = figures::Table::load(r.data, "curves");
+  EXPECT_EQ(curves["theta"].values, lt);
+  EXPECT_EQ(curves["series_rr"].values, r.data.f64("series/rr"));
   EXPECT_EQ(t["sigma_rr"].unit, "1");
 
   render::Image im = render::decode_png(r.data.bytes("png"));

@@ -1,5 +1,6 @@
 // Figure regression: every figure of the ci profile against its committed
-// reference under figures/reference/.
+// reference under figures/reference/ (its table, the curves it draws where
+// it has any, and its pixels).
 //
 // References live in figures/reference/mesa-<version>/ (the Mesa version the
 // renderer reports, e.g. mesa-22.3.6), one figN.png and figN.csv per figure,
@@ -165,6 +166,11 @@ TEST_P(FigureRegression, DataThenPixelsMatchTheReference) {
     fs::create_directories(pinned);
     fs::copy_file(actual_png, pinned / (name + ".png"), fs::copy_options::overwrite_existing);
     fs::copy_file(actual_csv, pinned / (name + ".csv"), fs::copy_options::overwrite_existing);
+    const fs::path curves = kOut / (name + "_curves.csv");
+    if (fs::exists(curves))
+      fs::copy_file(curves, pinned / (name + "_curves.csv"), fs::copy_options::overwrite_existing);
+    else
+      fs::remove(pinned / (name + "_curves.csv"));
     std::ofstream(pinned / "renderer.txt") << renderer << "\n";
     std::cout << "reference updated: " << (pinned / name).string() << ".{png,csv}\n";
     return;
@@ -190,6 +196,15 @@ TEST_P(FigureRegression, DataThenPixelsMatchTheReference) {
   EXPECT_TRUE(data_diff.empty()) << name << ": the data behind the figure changed ("
                                  << actual_csv.string() << " against " << ref_csv.string() << "):\n"
                                  << data_diff;
+  // ... and the curves it draws from a formula or a fit, where it has any.
+  const fs::path actual_curves = kOut / (name + "_curves.csv");
+  const fs::path ref_curves = ref / (name + "_curves.csv");
+  EXPECT_EQ(fs::exists(actual_curves), fs::exists(ref_curves))
+      << name << ": " << actual_curves << " and " << ref_curves << " must both exist or neither";
+  if (fs::exists(actual_curves) && fs::exists(ref_curves)) {
+    const std::string curves_diff = compare_csv(actual_curves, ref_curves);
+    EXPECT_TRUE(curves_diff.empty()) << name << ": the drawn curves changed:\n" << curves_diff;
+  }
 
   // 2. the pixels
   const bool exact = ref == pinned && fs::exists(ref / "renderer.txt") &&

@@ -165,8 +165,8 @@ TEST(Reruns, NewForceRunsOnlyItsDragAndWhatDependsOnIt) {
   // figA1 draws the Delta = 20d two-intruder points beside the three-intruder
   // ones; figlift draws the lift of every two-intruder point, figvt the V(t)
   // of every point.
-  const std::set<std::string> expected = {"drag[drag.force=0.03]", "steady[drag.force=0.03]",
-                                          "fig2", "figA1", "figlift", "figvt"};
+  const std::set<std::string> expected = {
+      "drag[drag.force=0.03]", "steady[drag.force=0.03]", "fig2", "figA1", "figlift", "figvt"};
   EXPECT_EQ(computed(r.output), expected) << "computed:\n" << show(computed(r.output));
 }
 
