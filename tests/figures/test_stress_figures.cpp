@@ -330,8 +330,8 @@ TEST(StressFigures, Fig7TableHoldsTheFieldsAndTheLevels) {
   EXPECT_EQ(r.data.bytes("csv"), again.data.bytes("csv"));
   render::Image im = render::decode_png(r.data.bytes("png"));
   render::Image half = render::decode_png(run_stage(fig7_stage(), config(150)).data.bytes("png"));
-  EXPECT_EQ(im.width, 1020);
-  EXPECT_EQ(half.width, 510);
+  EXPECT_EQ(im.width, 1500);  // fig7.width 5 in x 300 dpi
+  EXPECT_EQ(half.width, 750);
   EXPECT_NEAR(half.height, im.height / 2.0, 1.0);
 }
 

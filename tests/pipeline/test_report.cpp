@@ -559,5 +559,87 @@ TEST(ReportSeeds, YieldForceOverPackingsWithItsSpread) {
   EXPECT_TRUE(contains(s.verdict, "differs by +13%")) << s.verdict;
 }
 
+// F_Y against Delta is held against the spread over packings: a change with
+// Delta within twice that spread agrees with "almost unchanged", a larger one
+// differs.
+TEST(ReportSeeds, DeltaIndependenceIsHeldAgainstThePackingsSpread) {
+  TempDir dir;
+  const std::string text = std::string("extends: ") + GRANUDRAG_SOURCE_DIR +
+                           "/configs/ci.yaml\n"
+                           "experiments:\n"
+                           "  yield_seeds:\n"
+                           "    target: yield\n"
+                           "    fixed:\n"
+                           "      scene:\n"
+                           "        Delta: 15.0\n"
+                           "      drag:\n"
+                           "        min_time: 1000.0\n"
+                           "        max_time: 4000.0\n"
+                           "      yield:\n"
+                           "        relative_width: 0.5\n"
+                           "        max_probes: 4\n"
+                           "    grid:\n"
+                           "      pack.seed: [1, 2, 3]\n"
+                           "  yield_delta:\n"
+                           "    target: yield\n"
+                           "    fixed:\n"
+                           "      drag:\n"
+                           "        min_time: 1000.0\n"
+                           "        max_time: 4000.0\n"
+                           "      yield:\n"
+                           "        relative_width: 0.5\n"
+                           "        max_probes: 4\n"
+                           "    grid:\n"
+                           "      scene.Delta: [15.0, 20.0, 30.0]\n";
+  const std::string path = (dir.path / "delta.yaml").string();
+  std::ofstream(path) << text;
+  const io::Config cfg = io::load_config(path, model::paper_schema());
+  // Packings at 15d: 0.019, 0.020, 0.022 (sd 0.00153); the base packing at
+  // 20d and 30d as given.
+  auto verdict = [&](double at_20, double at_30, std::string* ours) {
+    TempDir cache;
+    ArtifactStore store{cache.path};
+    TaskGraph g = TaskGraph::build(cfg, {});
+    const double seeds[3] = {0.019, 0.020, 0.022};
+    int saved = 0;
+    for (const auto& t : g.tasks()) {
+      if (t->stage->name() != "yield" || t->config.real("bottom.mu_b") != 0.2) continue;
+      const double delta = t->config.real("scene.Delta");
+      const std::int64_t seed = t->config.integer("pack.seed");
+      double f = 0;
+      if (delta == 15.0 && seed >= 1 && seed <= 3)
+        f = seeds[seed - 1];
+      else if (delta == 20.0 && seed == 1)
+        f = at_20;
+      else if (delta == 30.0 && seed == 1)
+        f = at_30;
+      else
+        continue;
+      io::ArtifactData y;
+      y.put("probe_force", {f - 0.0005, f + 0.0005}, "k_n d", "");
+      y.put_scalar_int("probes_creeping_on_max_time", 0, "1", "");
+      y.set_attribute("status", "done");
+      y.put_scalar("F_lo", f - 0.0005, "k_n d", "");
+      y.put_scalar("F_hi", f + 0.0005, "k_n d", "");
+      y.put_scalar("F_Y", f, "k_n d", "");
+      y.put_scalar("F_Y_over_mu_b_m_g", f / 2e-5, "1", "");
+      save(store, *t, std::move(y), 1.0);
+      ++saved;
+    }
+    EXPECT_EQ(saved, 5);
+    const Report r = make_report(cfg, path, store);
+    const ReportRow& d = row(r, "yield.delta_independent");
+    *ours = d.ours;
+    return d.verdict;
+  };
+  std::string ours;
+  // sd over Delta of 0.019, 0.0195, 0.020 is 0.0005 <= 2 x 0.00153.
+  EXPECT_TRUE(contains(verdict(0.0195, 0.020, &ours), "agrees")) << ours;
+  EXPECT_TRUE(contains(ours, "sd over Δ 0.0005")) << ours;
+  EXPECT_TRUE(contains(ours, "over 3 packings at Δ = 15d 0.0015")) << ours;
+  // 0.019, 0.0195, 0.030: sd 0.0062 > 2 x 0.00153.
+  EXPECT_TRUE(contains(verdict(0.0195, 0.030, &ours), "differs")) << ours;
+}
+
 }  // namespace
 }  // namespace granudrag::pipeline
