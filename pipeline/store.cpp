@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -112,7 +113,12 @@ void write_file_atomically(const fs::path& path, const std::string& contents) {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     out << contents;
     out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+    if (!out) {
+      const std::string why = std::strerror(errno);
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw std::runtime_error("cannot write " + tmp.string() + ": " + why);
+    }
   }
   fsync_path(tmp, false);
   fs::rename(tmp, path);
@@ -175,9 +181,26 @@ std::optional<io::ArtifactData> ArtifactStore::load(
   if (!fs::exists(p)) return std::nullopt;
   std::string why;
   try {
-    io::ArtifactData data = io::read_artifact_file(p.string());
+    bool checksummed = true;
+    io::ArtifactData data = io::read_artifact_file(p.string(), &checksummed);
     why = verify(data, key);
-    if (why.empty()) return data;
+    if (why.empty()) {
+      // A file from before the checksum block: its content checked out, so
+      // write it again with one (same content, same key). A read-only cache
+      // keeps the old file.
+      if (!checksummed) {
+        fs::path tmp = p;
+        tmp += unique_suffix();
+        try {
+          io::write_artifact_file(tmp.string(), data);
+          fs::rename(tmp, p);
+        } catch (const std::exception&) {
+          std::error_code ec;
+          fs::remove(tmp, ec);
+        }
+      }
+      return data;
+    }
   } catch (const std::exception& e) {
     why = e.what();
   }

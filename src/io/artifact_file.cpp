@@ -1,8 +1,14 @@
 // HDF5 form of an artifact, through the HDF5 C API; see artifact_file.h.
 #include "io/artifact_file.h"
 
+#include <fcntl.h>
 #include <hdf5.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <array>
+#include <atomic>
+#include <cerrno>
 #include <cstring>
 #include <mutex>
 
@@ -12,8 +18,7 @@ namespace granudrag::io {
 
 // ---------------------------------------------------------------- content
 
-static void check_shape(const std::string& name, std::size_t n,
-                        std::vector<std::uint64_t>& shape) {
+static void check_shape(const std::string& name, std::size_t n, std::vector<std::uint64_t>& shape) {
   if (shape.empty()) {
     shape = {n};
     return;
@@ -23,9 +28,8 @@ static void check_shape(const std::string& name, std::size_t n,
   if (prod != n) throw std::invalid_argument("artifact dataset " + name + ": shape mismatch");
 }
 
-void ArtifactData::put(const std::string& name, std::vector<double> values,
-                       const std::string& unit, const std::string& description,
-                       std::vector<std::uint64_t> shape) {
+void ArtifactData::put(const std::string& name, std::vector<double> values, const std::string& unit,
+                       const std::string& description, std::vector<std::uint64_t> shape) {
   check_shape(name, values.size(), shape);
   Dataset d;
   d.kind = Dataset::Kind::Float64;
@@ -147,8 +151,8 @@ std::string ArtifactData::content_hash(const std::string& excluded_attribute) co
       h.update_field(std::string_view(reinterpret_cast<const char*>(d.f64.data()),
                                       d.f64.size() * sizeof(double)));
     else if (d.kind == Dataset::Kind::Bytes)
-      h.update_field(std::string_view(reinterpret_cast<const char*>(d.bytes.data()),
-                                      d.bytes.size()));
+      h.update_field(
+          std::string_view(reinterpret_cast<const char*>(d.bytes.data()), d.bytes.size()));
     else
       h.update_field(std::string_view(reinterpret_cast<const char*>(d.i64.data()),
                                       d.i64.size() * sizeof(std::int64_t)));
@@ -294,78 +298,237 @@ herr_t visit_object(hid_t root, const char* name, const H5O_info_t* info, void* 
 
 }  // namespace
 
-void write_artifact_file(const std::string& path, const ArtifactData& data) {
-  std::lock_guard<std::mutex> lock(hdf5_mutex());
-  silence_hdf5();
-  // Creation property lists with timestamps off: equal content, equal bytes.
-  Handle fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
-  H5Pset_obj_track_times(fcpl, 0);
-  Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT), H5Fclose);
-  fail_if(file < 0, "cannot create HDF5 file " + path);
-  Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
-  H5Pset_create_intermediate_group(lcpl, 1);
-  H5Pset_char_encoding(lcpl, H5T_CSET_UTF8);
-  Handle gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose);
-  H5Pset_obj_track_times(gcpl, 0);
-  Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-  H5Pset_obj_track_times(dcpl, 0);
+namespace {
 
-  // Groups first (sorted), so that intermediate groups carry no timestamps.
-  std::map<std::string, bool> groups;
-  for (const auto& [name, d] : data.datasets()) {
-    (void)d;
-    for (std::size_t p = name.find('/'); p != std::string::npos; p = name.find('/', p + 1))
-      groups[name.substr(0, p)] = true;
-  }
-  for (const auto& [g, unused] : groups) {
-    (void)unused;
-    Handle grp(H5Gcreate2(file, g.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT), H5Gclose);
-    fail_if(grp < 0, "cannot create group " + g);
-  }
-  for (const auto& [name, d] : data.datasets()) {
-    bool scalar = d.shape.empty();
-    std::vector<hsize_t> dims(d.shape.begin(), d.shape.end());
-    Handle space(scalar ? H5Screate(H5S_SCALAR)
-                        : H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
-                 H5Sclose);
-    hid_t file_type = d.kind == Dataset::Kind::Float64 ? H5T_IEEE_F64LE
-                      : d.kind == Dataset::Kind::Int64 ? H5T_STD_I64LE
-                                                       : H5T_STD_U8LE;
-    hid_t mem_type = d.kind == Dataset::Kind::Float64 ? H5T_NATIVE_DOUBLE
-                     : d.kind == Dataset::Kind::Int64 ? H5T_NATIVE_INT64
-                                                      : H5T_NATIVE_UINT8;
-    Handle ds(H5Dcreate2(file, name.c_str(), file_type, space, lcpl, dcpl, H5P_DEFAULT), H5Dclose);
-    fail_if(ds < 0, "cannot create dataset " + name);
-    const void* buf = d.kind == Dataset::Kind::Float64 ? static_cast<const void*>(d.f64.data())
-                      : d.kind == Dataset::Kind::Int64 ? static_cast<const void*>(d.i64.data())
-                                                       : static_cast<const void*>(d.bytes.data());
-    if (d.size() > 0)
-      fail_if(H5Dwrite(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0,
-              "cannot write dataset " + name);
-    write_string_attribute(ds, "unit", d.unit);
-    write_string_attribute(ds, "description", d.description);
-  }
-  for (const auto& [name, value] : data.attributes()) write_string_attribute(file, name, value);
-  fail_if(H5Fflush(file, H5F_SCOPE_GLOBAL) < 0, "cannot flush " + path);
+// The user block: HDF5 reserves the first 512 bytes for the application and
+// looks for its superblock at 512; we keep our header there.
+constexpr std::size_t kUserBlock = 512;
+constexpr char kMagic[] = "granudrag artifact file 1\n";
+constexpr unsigned char kHdf5Signature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+
+// The exact header for `body`: the magic line, the SHA-256 and the length
+// of the bytes after the block, zero padding.
+std::array<std::uint8_t, kUserBlock> header_for(const std::uint8_t* body, std::size_t n) {
+  Sha256 h;
+  h.update(body, n);
+  const std::string text =
+      std::string(kMagic) + "sha256 " + h.hex_digest() + "\nbytes " + std::to_string(n) + "\n";
+  std::array<std::uint8_t, kUserBlock> out{};
+  std::memcpy(out.data(), text.data(), text.size());
+  return out;
 }
 
-ArtifactData read_artifact_file(const std::string& path) {
+std::string system_reason() {
+  return std::strerror(errno);
+}
+
+std::vector<std::uint8_t> read_whole_file(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw ArtifactFileError("cannot open " + path + ": " + system_reason());
+  std::vector<std::uint8_t> out;
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && st.st_size > 0) out.reserve(static_cast<std::size_t>(st.st_size));
+  std::uint8_t buf[1 << 16];
+  for (;;) {
+    const ssize_t r = ::read(fd, buf, sizeof buf);
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) {
+      const std::string why = system_reason();
+      ::close(fd);
+      throw ArtifactFileError("cannot read " + path + ": " + why);
+    }
+    if (r == 0) break;
+    out.insert(out.end(), buf, buf + r);
+  }
+  ::close(fd);
+  return out;
+}
+
+// Checks the header; returns false for a file without one (an older
+// artifact, its HDF5 signature at byte 0), throws for a damaged one.
+bool verify_header(const std::vector<std::uint8_t>& bytes, const std::string& what) {
+  const std::size_t magic_len = sizeof kMagic - 1;
+  const bool has_magic =
+      bytes.size() >= magic_len && std::memcmp(bytes.data(), kMagic, magic_len) == 0;
+  const bool hdf5_at_block =
+      bytes.size() >= kUserBlock + sizeof kHdf5Signature &&
+      std::memcmp(bytes.data() + kUserBlock, kHdf5Signature, sizeof kHdf5Signature) == 0;
+  if (has_magic || hdf5_at_block) {
+    if (bytes.size() < kUserBlock)
+      throw ArtifactFileError(what + ": truncated inside its checksum block");
+    const auto expected = header_for(bytes.data() + kUserBlock, bytes.size() - kUserBlock);
+    if (std::memcmp(bytes.data(), expected.data(), kUserBlock) != 0)
+      throw ArtifactFileError(what +
+                              ": its bytes do not match the SHA-256 in its header (damaged or "
+                              "truncated)");
+    return true;
+  }
+  if (bytes.size() >= sizeof kHdf5Signature &&
+      std::memcmp(bytes.data(), kHdf5Signature, sizeof kHdf5Signature) == 0)
+    return false;
+  throw ArtifactFileError(what +
+                          ": not a granudrag artifact (no checksum block, no HDF5 "
+                          "signature)");
+}
+
+// A file access property list that keeps the file in memory, optionally
+// opened from the HDF5 part of `file` (the bytes after our header, or all of
+// an older file's).
+hid_t memory_fapl(const std::vector<std::uint8_t>* file, bool with_header = true) {
+  hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  fail_if(fapl < 0, "cannot create a file access list");
+  H5Pset_fapl_core(fapl, 1 << 20, 0);  // no backing store: nothing touches the disk
+  if (file) {
+    const std::size_t skip = with_header ? kUserBlock : 0;
+    H5Pset_file_image(fapl, const_cast<std::uint8_t*>(file->data() + skip), file->size() - skip);
+  }
+  return fapl;
+}
+
+std::atomic<unsigned long> image_counter{0};
+
+FileWriter& file_writer() {
+  static FileWriter w = [](int fd, const void* data, std::size_t n) {
+    return ::write(fd, data, n);
+  };
+  return w;
+}
+
+std::string image_name() {
+  return "granudrag-artifact-image-" + std::to_string(image_counter.fetch_add(1));
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> artifact_file_bytes(const ArtifactData& data) {
+  std::lock_guard<std::mutex> lock(hdf5_mutex());
+  silence_hdf5();
+  const std::string path = image_name();
+  std::vector<std::uint8_t> image;
+  {
+    // Creation property lists with timestamps off: equal content, equal bytes.
+    Handle fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+    H5Pset_obj_track_times(fcpl, 0);
+    Handle fapl(memory_fapl(nullptr), H5Pclose);
+    Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, fapl), H5Fclose);
+    fail_if(file < 0, "cannot create an HDF5 file in memory");
+    Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+    H5Pset_create_intermediate_group(lcpl, 1);
+    H5Pset_char_encoding(lcpl, H5T_CSET_UTF8);
+    Handle gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose);
+    H5Pset_obj_track_times(gcpl, 0);
+    Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+    H5Pset_obj_track_times(dcpl, 0);
+
+    // Groups first (sorted), so that intermediate groups carry no timestamps.
+    std::map<std::string, bool> groups;
+    for (const auto& [name, d] : data.datasets()) {
+      (void)d;
+      for (std::size_t p = name.find('/'); p != std::string::npos; p = name.find('/', p + 1))
+        groups[name.substr(0, p)] = true;
+    }
+    for (const auto& [g, unused] : groups) {
+      (void)unused;
+      Handle grp(H5Gcreate2(file, g.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT), H5Gclose);
+      fail_if(grp < 0, "cannot create group " + g);
+    }
+    for (const auto& [name, d] : data.datasets()) {
+      bool scalar = d.shape.empty();
+      std::vector<hsize_t> dims(d.shape.begin(), d.shape.end());
+      Handle space(scalar ? H5Screate(H5S_SCALAR)
+                          : H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
+                   H5Sclose);
+      hid_t file_type = d.kind == Dataset::Kind::Float64 ? H5T_IEEE_F64LE
+                        : d.kind == Dataset::Kind::Int64 ? H5T_STD_I64LE
+                                                         : H5T_STD_U8LE;
+      hid_t mem_type = d.kind == Dataset::Kind::Float64 ? H5T_NATIVE_DOUBLE
+                       : d.kind == Dataset::Kind::Int64 ? H5T_NATIVE_INT64
+                                                        : H5T_NATIVE_UINT8;
+      Handle ds(H5Dcreate2(file, name.c_str(), file_type, space, lcpl, dcpl, H5P_DEFAULT),
+                H5Dclose);
+      fail_if(ds < 0, "cannot create dataset " + name);
+      const void* buf = d.kind == Dataset::Kind::Float64 ? static_cast<const void*>(d.f64.data())
+                        : d.kind == Dataset::Kind::Int64 ? static_cast<const void*>(d.i64.data())
+                                                         : static_cast<const void*>(d.bytes.data());
+      if (d.size() > 0)
+        fail_if(H5Dwrite(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0,
+                "cannot write dataset " + name);
+      write_string_attribute(ds, "unit", d.unit);
+      write_string_attribute(ds, "description", d.description);
+    }
+    for (const auto& [name, value] : data.attributes()) write_string_attribute(file, name, value);
+    fail_if(H5Fflush(file, H5F_SCOPE_GLOBAL) < 0, "cannot flush the HDF5 image");
+    const ssize_t size = H5Fget_file_image(file, nullptr, 0);
+    fail_if(size <= 0, "cannot size the HDF5 image");
+    image.resize(kUserBlock + static_cast<std::size_t>(size));
+    fail_if(
+        H5Fget_file_image(file, image.data() + kUserBlock, static_cast<std::size_t>(size)) != size,
+        "cannot copy the HDF5 image");
+  }
+  // The header in front: HDF5 readers find the superblock at 512 and treat
+  // what precedes it as a user block, so h5dump and h5py read the file as is.
+  const auto header = header_for(image.data() + kUserBlock, image.size() - kUserBlock);
+  std::memcpy(image.data(), header.data(), kUserBlock);
+  return image;
+}
+
+void set_file_writer_for_testing(FileWriter writer) {
+  file_writer() = writer ? std::move(writer) : [](int fd, const void* data, std::size_t n) {
+    return ::write(fd, data, n);
+  };
+}
+
+void write_artifact_file(const std::string& path, const ArtifactData& data) {
+  const std::vector<std::uint8_t> bytes = artifact_file_bytes(data);
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw ArtifactFileError("cannot create " + path + ": " + system_reason());
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t w = file_writer()(fd, bytes.data() + done, bytes.size() - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) {
+      const std::string why = w < 0 ? system_reason() : "no progress";
+      ::close(fd);
+      throw ArtifactFileError("cannot write " + path + ": " + why);
+    }
+    done += static_cast<std::size_t>(w);
+  }
+  if (::fsync(fd) != 0 && errno != EINVAL) {
+    const std::string why = system_reason();
+    ::close(fd);
+    throw ArtifactFileError("cannot write " + path + ": " + why);
+  }
+  if (::close(fd) != 0) throw ArtifactFileError("cannot write " + path + ": " + system_reason());
+}
+
+ArtifactData parse_artifact_bytes(const std::vector<std::uint8_t>& bytes, const std::string& what,
+                                  bool* verified) {
+  const bool checked = verify_header(bytes, what);
+  if (verified) *verified = checked;
   std::lock_guard<std::mutex> lock(hdf5_mutex());
   silence_hdf5();
   ArtifactData data;
-  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  fail_if(file < 0, "cannot open " + path + " as HDF5 (truncated or not an artifact)");
+  Handle fapl(memory_fapl(&bytes, checked), H5Pclose);
+  Handle file(H5Fopen(image_name().c_str(), H5F_ACC_RDONLY, fapl), H5Fclose);
+  fail_if(file < 0, "cannot open " + what + " as HDF5 (truncated or not an artifact)");
   for (const auto& [k, v] : read_all_string_attributes(file)) data.set_attribute(k, v);
   VisitState st{&data, {}};
   herr_t rc = H5Ovisit2(file, H5_INDEX_NAME, H5_ITER_INC, visit_object, &st, H5O_INFO_BASIC);
-  fail_if(rc < 0, path + ": " + (st.error.empty() ? "cannot walk the file" : st.error));
+  fail_if(rc < 0, what + ": " + (st.error.empty() ? "cannot walk the file" : st.error));
   return data;
 }
 
+ArtifactData read_artifact_file(const std::string& path, bool* verified) {
+  return parse_artifact_bytes(read_whole_file(path), path, verified);
+}
+
 std::map<std::string, std::string> read_artifact_attributes(const std::string& path) {
+  const std::vector<std::uint8_t> bytes = read_whole_file(path);
+  const bool checked = verify_header(bytes, path);
   std::lock_guard<std::mutex> lock(hdf5_mutex());
   silence_hdf5();
-  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  Handle fapl(memory_fapl(&bytes, checked), H5Pclose);
+  Handle file(H5Fopen(image_name().c_str(), H5F_ACC_RDONLY, fapl), H5Fclose);
   fail_if(file < 0, "cannot open " + path + " as HDF5 (truncated or not an artifact)");
   return read_all_string_attributes(file);
 }

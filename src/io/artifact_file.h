@@ -10,9 +10,27 @@
 // name order. `content_hash` digests the content (names, types, shapes,
 // values, units, attributes), not the file bytes, and is what the artifact
 // store uses to detect damage.
+//
+// The file is verified before HDF5 parses a byte of it. libhdf5 trusts what
+// it reads: a single flipped bit in its object headers can send it through
+// uninitialised tables and crash the process, which no error check of ours
+// could catch. So every file starts with a 512-byte user block (which HDF5
+// reserves for the application and never reads) holding the SHA-256 and the
+// length of the bytes after it; the reader checks both, and the whole
+// header, before it hands the bytes to HDF5, and refuses the file otherwise.
+// HDF5 builds and parses the file in memory (the core driver with a file
+// image): the disk sees one plain write of the finished bytes and one plain
+// read, so a full disk or an unreadable file is an ordinary I/O error with
+// the system's reason, never a half-flushed HDF5 file left for the library
+// to close at exit. Files written before the user block existed (their HDF5
+// signature at byte 0) are read as before and reported as unverified, so the
+// store can rewrite them with a checksum.
 #pragma once
 
+#include <sys/types.h>
+
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -25,7 +43,7 @@ struct Dataset {
   Kind kind = Kind::Float64;
   std::vector<double> f64;
   std::vector<std::int64_t> i64;
-  std::vector<std::uint8_t> bytes;  // opaque content (a PNG, a CSV table), stored as uint8
+  std::vector<std::uint8_t> bytes;   // opaque content (a PNG, a CSV table), stored as uint8
   std::vector<std::uint64_t> shape;  // row-major; {} = scalar
   std::string unit;                  // e.g. "d", "sqrt(m/k_n)", "1"
   std::string description;
@@ -77,12 +95,27 @@ class ArtifactFileError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Writes `data` to `path` (which must not be open elsewhere), replacing it.
+// The bytes of the artifact file of `data` (user block with the checksum,
+// then the HDF5 file).
+std::vector<std::uint8_t> artifact_file_bytes(const ArtifactData& data);
+// Writes `data` to `path` (which must not be open elsewhere), replacing it;
+// throws ArtifactFileError naming the system's reason ("No space left on
+// device") when the bytes cannot be written.
 void write_artifact_file(const std::string& path, const ArtifactData& data);
+// The write(2) that write_artifact_file calls, replaceable by tests that
+// inject a failing disk (errno set, -1 returned); null restores ::write.
+using FileWriter = std::function<ssize_t(int fd, const void* data, std::size_t n)>;
+void set_file_writer_for_testing(FileWriter writer);
 // Reads a whole artifact; throws ArtifactFileError when the file cannot be
-// opened or read as one (truncated, not HDF5, wrong types).
-ArtifactData read_artifact_file(const std::string& path);
-// Reads only the root string attributes (cheap; for status and listings).
+// read, fails its checksum, or cannot be parsed as one (truncated, not HDF5,
+// wrong types). `verified` (if given) is set to false for a file without the
+// checksum block (written by an older version; parsed unverified).
+ArtifactData read_artifact_file(const std::string& path, bool* verified = nullptr);
+// The same from bytes already in memory (`what` names them in errors).
+ArtifactData parse_artifact_bytes(const std::vector<std::uint8_t>& bytes, const std::string& what,
+                                  bool* verified = nullptr);
+// Reads only the root string attributes (for status and listings); the
+// file is verified as by read_artifact_file.
 std::map<std::string, std::string> read_artifact_attributes(const std::string& path);
 
 }  // namespace granudrag::io
