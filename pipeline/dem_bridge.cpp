@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "model/system_size.h"
+
 namespace granudrag::pipeline {
 
 const std::vector<std::string>& scene_keys() {
@@ -25,44 +27,144 @@ std::vector<std::string> join_keys(std::initializer_list<std::vector<std::string
   return out;
 }
 
-dem::Scene scene_from(const StageContext& ctx, const io::ArtifactData& size) {
+namespace {
+
+// The scene and dynamics from any source of keys (a task's StageContext, or
+// a Config before anything runs): both have real(), integer(), string() and
+// boolean().
+template <class Keys>
+dem::Scene scene_of(const Keys& k, double lx, double ly, std::int64_t n_small,
+                    std::int64_t n_large) {
   dem::Scene s;
-  s.lx = size.scalar("Lx");
-  s.ly = size.scalar("Ly");
-  s.n_small = size.scalar_int("n_small");
-  s.n_large = size.scalar_int("n_large");
+  s.lx = lx;
+  s.ly = ly;
+  s.n_small = n_small;
+  s.n_large = n_large;
   s.small_diameter = 1.0;
-  s.large_diameter = ctx.real("scene.size_ratio");
+  s.large_diameter = k.real("scene.size_ratio");
   s.small_mass = 1.0;
   s.walls = true;
-  s.n_intruders = static_cast<int>(ctx.integer("scene.N_intruder"));
-  s.intruder_diameter = ctx.real("scene.D");
-  s.intruder_spacing = ctx.real("scene.Delta");
-  s.intruder_density = ctx.real("scene.intruder_density");
+  s.n_intruders = static_cast<int>(k.integer("scene.N_intruder"));
+  s.intruder_diameter = k.real("scene.D");
+  s.intruder_spacing = k.real("scene.Delta");
+  s.intruder_density = k.real("scene.intruder_density");
   return s;
 }
 
-dem::DynamicsParams dynamics_from(const StageContext& ctx, const dem::Scene& scene) {
+template <class Keys>
+dem::DynamicsParams dynamics_of(const Keys& k, const dem::Scene& scene) {
   dem::DynamicsParams p;
-  p.contact.kn = ctx.real("contact.k_n");
-  p.contact.kt = ctx.real("contact.k_t");
-  p.contact.eta_n = ctx.real("contact.eta_n");
-  p.contact.eta_t = ctx.real("contact.eta_t");
-  p.contact.mu = ctx.real("contact.mu");
-  p.rotation = ctx.boolean("contact.rotation");
-  p.mu_bottom = ctx.real("bottom.mu_b");
-  p.gravity = ctx.real("bottom.g");
-  p.bottom_friction = ctx.string("bottom.law") == "sign" ? dem::BottomFriction::NaiveSign
-                                                         : dem::BottomFriction::Implicit;
-  p.intruder_motion = ctx.string("intruder.motion") == "independent"
+  p.contact.kn = k.real("contact.k_n");
+  p.contact.kt = k.real("contact.k_t");
+  p.contact.eta_n = k.real("contact.eta_n");
+  p.contact.eta_t = k.real("contact.eta_t");
+  p.contact.mu = k.real("contact.mu");
+  p.rotation = k.boolean("contact.rotation");
+  p.mu_bottom = k.real("bottom.mu_b");
+  p.gravity = k.real("bottom.g");
+  p.bottom_friction = k.string("bottom.law") == "sign" ? dem::BottomFriction::NaiveSign
+                                                       : dem::BottomFriction::Implicit;
+  p.intruder_motion = k.string("intruder.motion") == "independent"
                           ? dem::IntruderMotion::Independent
                           : dem::IntruderMotion::RigidGroup;
-  double dt = ctx.real("integration.dt");
-  if (dt == 0.0) dt = dem::automatic_time_step(scene, p, ctx.real("integration.tc_fraction"));
+  double dt = k.real("integration.dt");
+  if (dt == 0.0) dt = dem::automatic_time_step(scene, p, k.real("integration.tc_fraction"));
   p.dt = dt;
+  return p;
+}
+
+model::SystemSizeInput size_input(const io::Config& c) {
+  model::SystemSizeInput in;
+  in.N = c.integer("scene.N");
+  in.phi = c.real("scene.phi");
+  in.aspect_ratio = c.real("scene.aspect_ratio");
+  in.size_ratio = c.real("scene.size_ratio");
+  in.D = c.real("scene.D");
+  in.N_intruder = c.integer("scene.N_intruder");
+  return in;
+}
+
+std::string strip_prefix(std::string what) {
+  for (const char* p : {"dem: scene ", "dem: "})
+    if (what.rfind(p, 0) == 0) return what.substr(std::string(p).size());
+  return what;
+}
+
+std::string value_of(const io::Config& c, const std::string& key) {
+  return key + " = " + io::canonical_text(c.value(key));
+}
+
+}  // namespace
+
+dem::Scene scene_from(const StageContext& ctx, const io::ArtifactData& size) {
+  return scene_of(ctx, size.scalar("Lx"), size.scalar("Ly"), size.scalar_int("n_small"),
+                  size.scalar_int("n_large"));
+}
+
+dem::DynamicsParams dynamics_from(const StageContext& ctx, const dem::Scene& scene) {
+  dem::DynamicsParams p = dynamics_of(ctx, scene);
   p.threads = ctx.threads();
   dem::check_time_step(p.dt, scene, p);  // refuses an unstable dt with the bound it breaks
   return p;
+}
+
+std::vector<std::string> preflight_size(const io::Config& c) {
+  try {
+    model::solve_system_size(size_input(c));
+  } catch (const model::SystemSizeError& e) {
+    return {c.where("scene.N") + value_of(c, "scene.N") + " with " + value_of(c, "scene.phi") +
+            ": the system size of App. A cannot be solved: " + e.what()};
+  }
+  return {};
+}
+
+// The packer (FIRE compression of the bidisperse mix, 1:1 in number, size
+// ratio 1.4) reaches phi = 0.84 and stops jammed at 0.85, as random close
+// packing of this mix (phi_J ~ 0.842, O'Hern et al. 2003) says it must.
+constexpr double kJammingPhi = 0.845;
+
+std::vector<std::string> preflight_scene(const io::Config& c) {
+  model::SystemSize size;
+  try {
+    size = model::solve_system_size(size_input(c));
+  } catch (const model::SystemSizeError&) {
+    return {};  // the size stage's preflight says why
+  }
+  std::vector<std::string> problems;
+  try {
+    dem::validate_scene(scene_of(c, size.Lx, size.Ly, size.n_small, size.n_large));
+  } catch (const std::invalid_argument& e) {
+    const bool spacing = std::string(e.what()).find("intruder") != std::string::npos;
+    const std::string key = spacing ? "scene.Delta" : "scene.N";
+    problems.push_back(c.where(key) + value_of(c, key) + " (box " + io::canonical_text(size.Lx) +
+                       " d x " + io::canonical_text(size.Ly) + " d): " + strip_prefix(e.what()));
+  }
+  const double ratio = c.real("scene.size_ratio");
+  if (ratio >= 1.2 && ratio <= 2.0 && c.real("scene.phi") > kJammingPhi)
+    problems.push_back(c.where("scene.phi") + value_of(c, "scene.phi") +
+                       " is above what this bidisperse mix packs to: random close packing is "
+                       "phi_J ~ 0.842, and the packer stops jammed above 0.845; allowed phi <= "
+                       "0.845");
+  return problems;
+}
+
+std::vector<std::string> preflight_dynamics(const io::Config& c) {
+  model::SystemSize size;
+  try {
+    size = model::solve_system_size(size_input(c));
+  } catch (const model::SystemSizeError&) {
+    return {};
+  }
+  const dem::Scene scene = scene_of(c, size.Lx, size.Ly, size.n_small, size.n_large);
+  try {
+    const dem::DynamicsParams p = dynamics_of(c, scene);
+    dem::check_time_step(p.dt, scene, p);
+  } catch (const std::invalid_argument& e) {
+    const std::string key =
+        c.real("integration.dt") > 0 ? "integration.dt" : "integration.tc_fraction";
+    return {c.where(key) + value_of(c, key) + ": " + strip_prefix(e.what())};
+  }
+  return {};
 }
 
 void put_state(io::ArtifactData& out, const std::string& prefix, const dem::State& s) {

@@ -27,6 +27,17 @@ std::vector<std::string> join_keys(std::initializer_list<std::vector<std::string
 dem::Scene scene_from(const StageContext& ctx, const io::ArtifactData& size);
 dem::DynamicsParams dynamics_from(const StageContext& ctx, const dem::Scene& scene);
 
+// What the keys alone show wrong, before anything runs (Stage::preflight),
+// each as "file:line: key = value: why":
+//   preflight_size      Eq. (A.6) has no root for N, phi, ... (stage size);
+//   preflight_scene     the intruders do not fit between the walls, phi above
+//                       what the packer can reach (stage pack);
+//   preflight_dynamics  the time step beyond its stability bound (stages
+//                       that integrate).
+std::vector<std::string> preflight_size(const io::Config& c);
+std::vector<std::string> preflight_scene(const io::Config& c);
+std::vector<std::string> preflight_dynamics(const io::Config& c);
+
 void put_state(io::ArtifactData& out, const std::string& prefix, const dem::State& s);
 dem::State get_state(const io::ArtifactData& in, const std::string& prefix);
 

@@ -1,5 +1,6 @@
 #include "pipeline/graph.h"
 
+#include <algorithm>
 #include <set>
 
 namespace granudrag::pipeline {
@@ -65,8 +66,7 @@ Task& TaskGraph::add(const Stage& stage, const io::Config& config) {
   for (const auto& in : stage.inputs(config)) {
     order.push_back(in.name);
     const Stage* s = resolver_(in.stage);
-    if (!s)
-      throw std::logic_error("stage " + stage.name() + " names unknown upstream " + in.stage);
+    if (!s) throw std::logic_error("stage " + stage.name() + " names unknown upstream " + in.stage);
     inputs[in.name] = in.overrides.empty()
                           ? &add(*s, config)
                           : &add(*s, config.with(in.overrides, stage.name() + " input " + in.name));
@@ -86,6 +86,10 @@ Task& TaskGraph::add(const Stage& stage, const io::Config& config) {
   t->key = key;
   for (auto& [name, up] : inputs) up->dependents.push_back(t.get());
   Task* raw = t.get();
+  for (auto& problem : stage.preflight(config))
+    if (std::find(preflight_problems_.begin(), preflight_problems_.end(), problem) ==
+        preflight_problems_.end())
+      preflight_problems_.push_back(std::move(problem));
   tasks_.push_back(std::move(t));
   by_key_[key] = raw;
   return *raw;
@@ -123,6 +127,7 @@ TaskGraph TaskGraph::build(const io::Config& config, const std::vector<std::stri
       }
     if (!any)
       for (const Stage* s : all_stages()) g.add(*s, config);
+    if (!g.preflight_problems_.empty()) throw io::ConfigError(g.preflight_problems_);
     return g;
   }
   for (const auto& name : targets) {
@@ -137,6 +142,7 @@ TaskGraph TaskGraph::build(const io::Config& config, const std::vector<std::stri
       throw UnknownTarget("unknown target '" + name + "'; targets are: " + valid);
     }
   }
+  if (!g.preflight_problems_.empty()) throw io::ConfigError(g.preflight_problems_);
   return g;
 }
 

@@ -70,6 +70,7 @@ class TaskGraph {
   bool has_base_ = false;
   std::vector<std::unique_ptr<Task>> tasks_;
   std::map<std::string, Task*> by_key_;
+  std::vector<std::string> preflight_problems_;  // from Stage::preflight, in order, once each
 };
 
 Manifest make_manifest(const Stage& stage, const io::Config& config,

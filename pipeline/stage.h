@@ -121,6 +121,11 @@ class Stage {
   // The parameter keys this stage reads (and only these enter its key).
   virtual std::vector<std::string> keys() const = 0;
   virtual StageResult run(const StageContext& ctx) const = 0;
+  // What can be found wrong with `config` before anything runs (a scene that
+  // cannot be built, a time step beyond its stability bound), as
+  // "file:line: key = value ..." problems; the graph refuses a config with
+  // any (TaskGraph::build). Default: nothing beyond the schema's checks.
+  virtual std::vector<std::string> preflight(const io::Config&) const { return {}; }
   // Real-valued keys (among keys()) whose larger value may continue a
   // cached artifact made with smaller ones (a longer run of the same drag):
   // the runner then hands that artifact to run() as ctx.extend_from(). The

@@ -60,6 +60,10 @@ class DragStage final : public Stage {
           "steady.truncation", "steady.stuck_displacement", "steady.stuck_window"}});
   }
 
+  std::vector<std::string> preflight(const io::Config& c) const override {
+    return preflight_dynamics(c);
+  }
+
   StageResult run(const StageContext& ctx) const override {
     dem::Scene scene = scene_from(ctx, ctx.input("size"));
     dem::DynamicsParams dyn = dynamics_from(ctx, scene);

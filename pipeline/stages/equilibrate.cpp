@@ -17,8 +17,12 @@ class EquilibrateStage final : public Stage {
   }
   std::vector<std::string> upstream() const override { return {"size", "pack"}; }
   std::vector<std::string> keys() const override {
-    return join_keys({scene_keys(), dynamics_keys(),
-                      {"equilibrate.ke_threshold", "equilibrate.max_time"}});
+    return join_keys(
+        {scene_keys(), dynamics_keys(), {"equilibrate.ke_threshold", "equilibrate.max_time"}});
+  }
+
+  std::vector<std::string> preflight(const io::Config& c) const override {
+    return preflight_dynamics(c);
   }
 
   StageResult run(const StageContext& ctx) const override {

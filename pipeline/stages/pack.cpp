@@ -22,6 +22,10 @@ class PackStage final : public Stage {
     return join_keys({scene_keys(), {"pack.seed", "pack.max_overlap"}});
   }
 
+  std::vector<std::string> preflight(const io::Config& c) const override {
+    return preflight_scene(c);
+  }
+
   StageResult run(const StageContext& ctx) const override {
     const io::ArtifactData& size = ctx.input("size");
     dem::Scene scene = scene_from(ctx, size);

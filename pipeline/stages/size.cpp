@@ -1,6 +1,7 @@
 // Stage `size`: the system-size solve of the paper's Appendix A
 // (model/system_size.h). Reads only the keys that enter Eq. (A.6).
 #include "model/system_size.h"
+#include "pipeline/dem_bridge.h"
 #include "pipeline/stages/stages.h"
 
 namespace granudrag::pipeline::stages {
@@ -16,8 +17,12 @@ class SizeStage final : public Stage {
   }
   std::vector<std::string> upstream() const override { return {}; }
   std::vector<std::string> keys() const override {
-    return {"scene.N",    "scene.phi", "scene.aspect_ratio", "scene.size_ratio",
-            "scene.D",    "scene.N_intruder"};
+    return {"scene.N",          "scene.phi", "scene.aspect_ratio",
+            "scene.size_ratio", "scene.D",   "scene.N_intruder"};
+  }
+
+  std::vector<std::string> preflight(const io::Config& c) const override {
+    return preflight_size(c);
   }
 
   StageResult run(const StageContext& ctx) const override {
@@ -42,9 +47,12 @@ class SizeStage final : public Stage {
     d.put_scalar("phi_implied", s.phi_implied, "1",
                  "packing fraction implied by the integer counts in the Lx x Ly box");
     d.put_scalar("residual", s.residual, "d^2", "left-hand side of Eq. (A.6) at L");
-    r.summary = {{"L", s.L},           {"Lx", s.Lx},
-                 {"Ly", s.Ly},         {"N_wall", s.N_wall},
-                 {"n_small", s.n_small}, {"n_large", s.n_large},
+    r.summary = {{"L", s.L},
+                 {"Lx", s.Lx},
+                 {"Ly", s.Ly},
+                 {"N_wall", s.N_wall},
+                 {"n_small", s.n_small},
+                 {"n_large", s.n_large},
                  {"phi_implied", s.phi_implied}};
     return r;
   }

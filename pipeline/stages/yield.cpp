@@ -17,11 +17,12 @@
 // arrest time grows like 1/mu_b). The first probe is yield.initial_guess
 // mu_b m g (m: the small-disk mass); the bracket expands by factors of two
 // on either side until it holds a sign change.
+#include "analysis/yield.h"
+
 #include <algorithm>
 #include <cmath>
 #include <set>
 
-#include "analysis/yield.h"
 #include "pipeline/stages/stages.h"
 
 namespace granudrag::pipeline::stages {
@@ -72,8 +73,8 @@ class YieldStage final : public SearchStage {
   static std::vector<analysis::YieldProbe> probes_of(const StageContext& ctx) {
     std::vector<analysis::YieldProbe> out;
     for (const auto& p : ctx.probes())
-      out.push_back({std::get<double>(p.overrides.at("drag.force")),
-                     p.data->attribute("state") != "stuck"});
+      out.push_back(
+          {std::get<double>(p.overrides.at("drag.force")), p.data->attribute("state") != "stuck"});
     return out;
   }
 
@@ -134,12 +135,9 @@ class YieldStage final : public SearchStage {
     d.put_scalar("F_Y", r.estimate, "k_n d", "yield force, midpoint of the bracket");
     d.put_scalar("F_Y_over_mu_b_m_g", mu_b_m_g > 0 ? r.estimate / mu_b_m_g : std::nan(""), "1",
                  "F_Y / (mu_b m g), m the small-disk mass");
-    out.summary = {{"F_Y", r.estimate},
-                   {"F_lo", r.f_lo},
-                   {"F_hi", r.f_hi},
-                   {"status", analysis::to_string(r.status)},
-                   {"probes", probes.size()},
-                   {"probes_creeping_on_max_time", unproven}};
+    out.summary = {{"F_Y", r.estimate},       {"F_lo", r.f_lo},
+                   {"F_hi", r.f_hi},          {"status", analysis::to_string(r.status)},
+                   {"probes", probes.size()}, {"probes_creeping_on_max_time", unproven}};
     if (mu_b_m_g > 0) out.summary["F_Y_over_mu_b_m_g"] = r.estimate / mu_b_m_g;
     return out;
   }

@@ -7,8 +7,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -51,11 +53,16 @@ std::string canonical_text(const Value& v) {
 
 const char* type_name(ValueType t) {
   switch (t) {
-    case ValueType::Bool: return "a boolean (true/false)";
-    case ValueType::Int: return "an integer";
-    case ValueType::Real: return "a number";
-    case ValueType::String: return "a string";
-    case ValueType::RealList: return "a list of numbers";
+    case ValueType::Bool:
+      return "a boolean (true/false)";
+    case ValueType::Int:
+      return "an integer";
+    case ValueType::Real:
+      return "a number";
+    case ValueType::String:
+      return "a string";
+    case ValueType::RealList:
+      return "a list of numbers";
   }
   return "?";
 }
@@ -102,13 +109,22 @@ ConfigError::ConfigError(std::vector<std::string> problems)
 
 void Schema::add(ParamSpec spec) {
   if (index_.count(spec.key)) throw std::logic_error("schema: duplicate key " + spec.key);
+  // Every number has finite bounds, so that the arithmetic downstream (sample
+  // counts, step counts, sizes) can hold any value a config may give.
+  if ((spec.type == ValueType::Int || spec.type == ValueType::Real ||
+       spec.type == ValueType::RealList) &&
+      !(spec.range.min && spec.range.max && std::isfinite(*spec.range.min) &&
+        std::isfinite(*spec.range.max)))
+    throw std::logic_error("schema: " + spec.key + " needs a finite range");
   std::string problem = check_value(spec, spec.default_value);
   if (!problem.empty()) throw std::logic_error("schema: default of " + spec.key + ": " + problem);
   index_[spec.key] = specs_.size();
   specs_.push_back(std::move(spec));
 }
 
-void Schema::add_rule(ConfigRule rule) { rules_.push_back(std::move(rule)); }
+void Schema::add_rule(ConfigRule rule) {
+  rules_.push_back(std::move(rule));
+}
 
 const ParamSpec* Schema::find(const std::string& key) const {
   auto it = index_.find(key);
@@ -167,8 +183,7 @@ std::string check_value(const ParamSpec& spec, const Value& v) {
   auto range_problem = [&](double x) -> std::string {
     if (!std::isfinite(x)) return "is not a finite number";
     if (!spec.range.contains(x))
-      return "is out of range: allowed " +
-             spec.range.describe(name, spec.type == ValueType::Int);
+      return "is out of range: allowed " + spec.range.describe(name, spec.type == ValueType::Int);
     return "";
   };
   switch (spec.type) {
@@ -201,8 +216,8 @@ std::string check_value(const ParamSpec& spec, const Value& v) {
       if (list.size() < spec.min_list_size)
         return list.empty() ? "is an empty list: at least " + std::to_string(spec.min_list_size) +
                                   " value(s) needed"
-                            : "has too few values: at least " +
-                                  std::to_string(spec.min_list_size) + " needed";
+                            : "has too few values: at least " + std::to_string(spec.min_list_size) +
+                                  " needed";
       for (double x : list) {
         std::string p = range_problem(x);
         if (!p.empty()) return "has an element " + real_text(x) + " that " + p;
@@ -244,11 +259,15 @@ const Value& Config::value(const std::string& key) const {
   if (it == values_.end()) throw std::out_of_range("config has no key " + key);
   return it->second;
 }
-double Config::real(const std::string& key) const { return std::get<double>(value(key)); }
+double Config::real(const std::string& key) const {
+  return std::get<double>(value(key));
+}
 std::int64_t Config::integer(const std::string& key) const {
   return std::get<std::int64_t>(value(key));
 }
-bool Config::boolean(const std::string& key) const { return std::get<bool>(value(key)); }
+bool Config::boolean(const std::string& key) const {
+  return std::get<bool>(value(key));
+}
 const std::string& Config::string(const std::string& key) const {
   return std::get<std::string>(value(key));
 }
@@ -309,22 +328,102 @@ Config Config::with(const std::map<std::string, Value>& overrides,
 
 namespace {
 
+struct Utf8Problem {
+  std::size_t offset = std::string::npos;
+  int line = 1, column = 1;
+  std::string byte_hex;
+};
+
+// The first byte that does not start or continue a well-formed UTF-8
+// sequence (RFC 3629: no overlong forms, no surrogates, at most U+10FFFF).
+Utf8Problem first_invalid_utf8(const std::string& text) {
+  Utf8Problem p;
+  const auto* s = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t n = text.size();
+  int line = 1, column = 1;
+  for (std::size_t i = 0; i < n;) {
+    const unsigned char c = s[i];
+    std::size_t len = 0;
+    unsigned lo = 0x80, hi = 0xbf;  // allowed range of the second byte
+    if (c < 0x80)
+      len = 1;
+    else if (c >= 0xc2 && c <= 0xdf)
+      len = 2;
+    else if (c == 0xe0)
+      len = 3, lo = 0xa0;
+    else if ((c >= 0xe1 && c <= 0xec) || c == 0xee || c == 0xef)
+      len = 3;
+    else if (c == 0xed)
+      len = 3, hi = 0x9f;
+    else if (c == 0xf0)
+      len = 4, lo = 0x90;
+    else if (c >= 0xf1 && c <= 0xf3)
+      len = 4;
+    else if (c == 0xf4)
+      len = 4, hi = 0x8f;
+    bool ok = len > 0 && i + len <= n;
+    for (std::size_t k = 1; ok && k < len; ++k) {
+      const unsigned char b = s[i + k];
+      ok = k == 1 ? (b >= lo && b <= hi) : (b >= 0x80 && b <= 0xbf);
+    }
+    if (!ok) {
+      static const char* hex = "0123456789abcdef";
+      p.offset = i;
+      p.line = line;
+      p.column = column;
+      p.byte_hex = {hex[c >> 4], hex[c & 15]};
+      return p;
+    }
+    if (c == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+    i += len;
+  }
+  return p;
+}
+
 struct Entry {
   Value value;
   SourceLocation loc;
 };
 
 struct Loader {
+  explicit Loader(const Schema& s) : schema(s) {}
   const Schema& schema;
   std::vector<std::string> problems;
   std::set<std::string> visiting;
   std::vector<std::string> files;
   std::map<std::string, Experiment> experiments;  // merged by name, later files win
+  bool allow_empty_text = false;  // parse_config: text built in memory may be empty (defaults)
+  // Problems with a key's value, by key, so that a file extending the one
+  // with the problem and setting the same key can be named beside it.
+  std::vector<std::pair<std::string, std::size_t>> value_problems;
 
   SourceLocation at(const std::string& file, const YAML::Node& n) const {
     YAML::Mark m = n.Mark();
     if (m.is_null()) return SourceLocation{file, 0, 0};
     return SourceLocation{file, m.line + 1, m.column + 1};
+  }
+
+  // A key given twice in one mapping: YAML leaves the choice to the reader
+  // (yaml-cpp keeps both), so it is refused with both lines.
+  void refuse_duplicates(const YAML::Node& map, const std::string& prefix,
+                         const std::string& file) {
+    if (!map.IsMap()) return;
+    std::map<std::string, SourceLocation> first;
+    for (auto it = map.begin(); it != map.end(); ++it) {
+      if (!it->first.IsScalar()) continue;
+      const std::string key =
+          prefix.empty() ? it->first.Scalar() : prefix + "." + it->first.Scalar();
+      const SourceLocation here = at(file, it->first);
+      auto [seen, inserted] = first.emplace(key, here);
+      if (!inserted)
+        problems.push_back(here.str() + ": '" + key + "' is given twice in one mapping (first at " +
+                           seen->second.str() + "); keep one");
+    }
   }
 
   bool is_section(const std::string& prefix) const {
@@ -354,10 +453,22 @@ struct Loader {
           spec.type == ValueType::RealList)
         allowed = "; allowed " + spec.range.describe(spec.key.substr(spec.key.rfind('.') + 1),
                                                      spec.type == ValueType::Int);
-      problems.push_back(where() + spec.key + " = " + scalar_text() + " has the wrong type: " +
-                         "expected " + type_name(spec.type) + allowed);
+      problems.push_back(where() + spec.key + " = " + scalar_text() +
+                         " has the wrong type: " + "expected " + type_name(spec.type) + allowed);
       return std::nullopt;
     };
+    auto quoted = [&](const YAML::Node& node) -> bool {
+      if (!node.IsScalar() || node.Tag() != "!") return false;
+      problems.push_back(where() + spec.key + " = \"" + node.Scalar() +
+                         "\" is a quoted string: expected " + type_name(spec.type) +
+                         " (write it without quotes)");
+      return true;
+    };
+    if (spec.type != ValueType::String && spec.type != ValueType::RealList && quoted(n))
+      return std::nullopt;
+    if (spec.type == ValueType::RealList && n.IsSequence())
+      for (const auto& e : n)
+        if (quoted(e)) return std::nullopt;
     try {
       switch (spec.type) {
         case ValueType::Bool: {
@@ -434,6 +545,7 @@ struct Loader {
                          ": experiments must map names to {target, grid, fixed}");
       return;
     }
+    refuse_duplicates(node, "experiments", file);
     for (auto it = node.begin(); it != node.end(); ++it) {
       Experiment e;
       e.name = it->first.Scalar();
@@ -444,6 +556,7 @@ struct Loader {
                            " must be a mapping with target, grid and fixed");
         continue;
       }
+      refuse_duplicates(body, "experiments." + e.name, file);
       for (auto f = body.begin(); f != body.end(); ++f) {
         const std::string field = f->first.Scalar();
         const YAML::Node& v = f->second;
@@ -452,11 +565,16 @@ struct Loader {
         } else if (field == "description" && v.IsScalar()) {
           e.description = v.Scalar();
         } else if (field == "grid" && v.IsMap()) {
+          refuse_duplicates(v, "experiments." + e.name + ".grid", file);
+          if (v.size() == 0)
+            problems.push_back(at(file, f->first).str() + ": experiment " + e.name +
+                               ": grid is empty; give at least one key with a list of values, "
+                               "or leave grid out for a single point");
           for (auto g = v.begin(); g != v.end(); ++g) {
             const std::string key = g->first.Scalar();
             if (!g->second.IsSequence() || g->second.size() == 0) {
-              problems.push_back(at(file, g->first).str() + ": experiment " + e.name +
-                                 ": grid." + key + " must be a non-empty list of values");
+              problems.push_back(at(file, g->first).str() + ": experiment " + e.name + ": grid." +
+                                 key + " must be a non-empty list of values");
               continue;
             }
             std::vector<Value> values;
@@ -489,6 +607,7 @@ struct Loader {
 
   void walk(const YAML::Node& node, const std::string& prefix, const std::string& file,
             std::map<std::string, Entry>& out) {
+    refuse_duplicates(node, prefix, file);
     for (auto it = node.begin(); it != node.end(); ++it) {
       const YAML::Node& k = it->first;
       const YAML::Node& v = it->second;
@@ -515,13 +634,19 @@ struct Loader {
       }
       SourceLocation vloc = at(file, v);
       if (vloc.line == 0) vloc = kloc;
+      const std::size_t before = problems.size();
       auto val = convert(*spec, v, vloc);
-      if (!val) continue;
-      std::string p = check_value(*spec, *val);
-      if (!p.empty()) {
-        SourceLocation l = vloc;
-        l.column = 0;
-        problems.push_back(l.str() + ": " + key + " = " + canonical_text(*val) + " " + p);
+      if (val) {
+        std::string p = check_value(*spec, *val);
+        if (!p.empty()) {
+          SourceLocation l = vloc;
+          l.column = 0;
+          problems.push_back(l.str() + ": " + key + " = " + canonical_text(*val) + " " + p);
+          val.reset();
+        }
+      }
+      if (!val) {
+        for (std::size_t i = before; i < problems.size(); ++i) value_problems.emplace_back(key, i);
         continue;
       }
       out[key] = Entry{*val, vloc};
@@ -533,6 +658,11 @@ struct Loader {
   std::map<std::string, Entry> load_text(const std::string& text, const std::string& name,
                                          const fs::path& base_dir) {
     std::map<std::string, Entry> entries;
+    if (const auto bad = first_invalid_utf8(text); bad.offset != std::string::npos) {
+      problems.push_back(name + ":" + std::to_string(bad.line) + ":" + std::to_string(bad.column) +
+                         ": not valid UTF-8 (byte 0x" + bad.byte_hex + "); save the file as UTF-8");
+      return entries;
+    }
     YAML::Node root;
     try {
       root = YAML::Load(text);
@@ -541,7 +671,13 @@ struct Loader {
                          std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
       return entries;
     }
-    if (root.IsNull()) return entries;
+    if (root.IsNull() && allow_empty_text) return entries;
+    if (root.IsNull()) {
+      problems.push_back(name +
+                         ": the config is empty (no keys, or only comments); a config that means "
+                         "the paper as it is says 'extends: paper.yaml'");
+      return entries;
+    }
     if (!root.IsMap()) {
       problems.push_back(name + ": the top level must be a mapping of keys to values");
       return entries;
@@ -555,8 +691,17 @@ struct Loader {
         entries = std::move(base_entries);
       }
     }
+    const std::size_t inherited = value_problems.size();
     std::map<std::string, Entry> own;
     walk(root, "", name, own);
+    // A bad value in a base file that this file sets again: name both lines.
+    for (std::size_t i = 0; i < inherited; ++i)
+      if (auto it = own.find(value_problems[i].first); it != own.end())
+        problems[value_problems[i].second] +=
+            " (" + name + (it->second.loc.line ? ":" + std::to_string(it->second.loc.line) : "") +
+            " sets it to " + canonical_text(it->second.value) +
+            ", but the base must be valid on "
+            "its own)";
     if (auto ex = root["experiments"]) {
       std::map<std::string, Experiment> mine;
       read_experiments(ex, name, mine);
@@ -570,9 +715,18 @@ struct Loader {
     std::error_code ec;
     fs::path canon = fs::weakly_canonical(path, ec);
     std::string shown = path.lexically_normal().string();
-    if (!fs::exists(path)) {
-      problems.push_back((from.file.empty() ? shown : from.str()) +
-                         ": cannot read config file '" + shown + "': no such file");
+    const std::string origin = from.file.empty() ? shown : from.str();
+    const fs::file_status st = fs::status(path, ec);
+    if (ec && ec != std::errc::no_such_file_or_directory) {
+      problems.push_back(origin + ": cannot read config file '" + shown + "': " + ec.message());
+      return {};
+    }
+    if (!fs::exists(st)) {
+      problems.push_back(origin + ": cannot read config file '" + shown + "': no such file");
+      return {};
+    }
+    if (fs::is_directory(st)) {
+      problems.push_back(origin + ": '" + shown + "' is a directory, not a config file");
       return {};
     }
     if (visiting.count(canon.string())) {
@@ -580,11 +734,18 @@ struct Loader {
       return {};
     }
     visiting.insert(canon.string());
-    std::ifstream in(path);
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+      problems.push_back(origin + ": cannot read config file '" + shown +
+                         "': " + std::strerror(errno));
+      visiting.erase(canon.string());
+      return {};
+    }
     std::stringstream ss;
     ss << in.rdbuf();
-    if (!in && !in.eof()) {
-      problems.push_back(shown + ": cannot read config file");
+    if (in.bad()) {
+      problems.push_back(shown + ": cannot read config file: " + std::strerror(errno));
+      visiting.erase(canon.string());
       return {};
     }
     auto entries = load_text(ss.str(), shown, path.parent_path());
@@ -597,7 +758,7 @@ struct Loader {
 }  // namespace
 
 Config load_config(const std::string& path, const Schema& schema) {
-  Loader loader{schema, {}, {}, {}, {}};
+  Loader loader(schema);
   auto entries = loader.load_file(fs::path(path), SourceLocation{});
   if (!loader.problems.empty()) throw ConfigError(loader.problems);
   Config c(schema);
@@ -613,7 +774,8 @@ Config load_config(const std::string& path, const Schema& schema) {
 }
 
 Config parse_config(const std::string& text, const std::string& name, const Schema& schema) {
-  Loader loader{schema, {}, {}, {}, {}};
+  Loader loader(schema);
+  loader.allow_empty_text = true;
   auto entries = loader.load_text(text, name, fs::current_path());
   if (!loader.problems.empty()) throw ConfigError(loader.problems);
   Config c(schema);

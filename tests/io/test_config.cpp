@@ -1,6 +1,7 @@
 // Config loading: every class of error names file:line, key, value and range.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -96,7 +97,9 @@ TEST(Config, WrongTypeNamesLineValueAndExpectedType) {
   std::string e4 = error_of("contact:\n  rotation: maybe\n");
   EXPECT_TRUE(contains(e4, "contact.rotation = 'maybe' has the wrong type")) << e4;
   std::string e5 = error_of("bottom:\n  law: viscous\n");
-  EXPECT_TRUE(contains(e5, "bad.yaml:2: bottom.law = \"viscous\" is not one of the allowed values: implicit, sign")) << e5;
+  EXPECT_TRUE(contains(
+      e5, "bad.yaml:2: bottom.law = \"viscous\" is not one of the allowed values: implicit, sign"))
+      << e5;
 }
 
 TEST(Config, OutOfRangeValuesNameLineValueAndRange) {
@@ -104,16 +107,22 @@ TEST(Config, OutOfRangeValuesNameLineValueAndRange) {
     std::string yaml, expect;
   };
   std::vector<Case> cases = {
-      {"scene:\n  phi: 0.95\n", "bad.yaml:2: scene.phi = 0.95 is out of range: allowed 0.0 < phi < 0.9"},
+      {"scene:\n  phi: 0.95\n",
+       "bad.yaml:2: scene.phi = 0.95 is out of range: allowed 0.0 < phi < 0.9"},
       {"scene:\n  phi: 0\n", "scene.phi = 0.0 is out of range: allowed 0.0 < phi < 0.9"},
-      {"scene:\n  N_intruder: 0\n", "bad.yaml:2: scene.N_intruder = 0 is out of range: allowed 1 <= N_intruder <= 3"},
-      {"bottom:\n  mu_b: -0.1\n", "bad.yaml:2: bottom.mu_b = -0.1 is out of range: allowed 0.0 <= mu_b"},
+      {"scene:\n  N_intruder: 0\n",
+       "bad.yaml:2: scene.N_intruder = 0 is out of range: allowed 1 <= N_intruder <= 3"},
+      {"bottom:\n  mu_b: -0.1\n",
+       "bad.yaml:2: bottom.mu_b = -0.1 is out of range: allowed 0.0 <= mu_b"},
       {"contact:\n  mu: -1\n", "contact.mu = -1.0 is out of range: allowed 0.0 <= mu"},
       {"contact:\n  k_n: -1\n", "contact.k_n = -1.0 is out of range: allowed 0.0 < k_n"},
       {"contact:\n  k_t: -2\n", "contact.k_t = -2.0 is out of range: allowed 0.0 <= k_t"},
-      {"scene:\n  intruder_density: -1\n", "scene.intruder_density = -1.0 is out of range: allowed 0.0 < intruder_density"},
-      {"integration:\n  dt: -0.01\n", "bad.yaml:2: integration.dt = -0.01 is out of range: allowed 0.0 <= dt"},
-      {"drag:\n  force: -0.01\n", "bad.yaml:2: drag.force = -0.01 is out of range: allowed 0.0 < force"},
+      {"scene:\n  intruder_density: -1\n",
+       "scene.intruder_density = -1.0 is out of range: allowed 0.0 < intruder_density"},
+      {"integration:\n  dt: -0.01\n",
+       "bad.yaml:2: integration.dt = -0.01 is out of range: allowed 0.0 <= dt"},
+      {"drag:\n  force: -0.01\n",
+       "bad.yaml:2: drag.force = -0.01 is out of range: allowed 0.0 < force"},
       {"experiments:\n  fig2:\n    target: size\n    grid:\n      drag.force: []\n",
        "bad.yaml:5:7: experiment fig2: grid.drag.force must be a non-empty list of values"},
       {"experiments:\n  fig2:\n    target: size\n    grid:\n      drag.force: [0.02, -0.01]\n",
@@ -233,14 +242,14 @@ TEST(Config, ExperimentValuesAreValidatedWithTheirLocation) {
   std::string e = error_of(
       "experiments:\n  sweep:\n    target: size\n    grid:\n      scene.phi: [0.8, 0.95]\n");
   EXPECT_TRUE(contains(e, "bad.yaml:5: scene.phi = 0.95 is out of range")) << e;
-  std::string e2 = error_of(
-      "experiments:\n  sweep:\n    target: size\n    grid:\n      scene.ph: [0.8]\n");
+  std::string e2 =
+      error_of("experiments:\n  sweep:\n    target: size\n    grid:\n      scene.ph: [0.8]\n");
   EXPECT_TRUE(contains(e2, "bad.yaml:5:7: unknown key 'scene.ph'; did you mean 'scene.phi'?"))
       << e2;
   std::string e3 = error_of("experiments:\n  sweep:\n    grid:\n      scene.phi: [0.8]\n");
   EXPECT_TRUE(contains(e3, "experiment sweep needs a target stage")) << e3;
-  std::string e4 = error_of(
-      "experiments:\n  sweep:\n    target: size\n    grid:\n      scene.phi: []\n");
+  std::string e4 =
+      error_of("experiments:\n  sweep:\n    target: size\n    grid:\n      scene.phi: []\n");
   EXPECT_TRUE(contains(e4, "must be a non-empty list")) << e4;
   std::string e5 = error_of("experiments:\n  sweep:\n    target: size\n    gird: {}\n");
   EXPECT_TRUE(contains(e5, "unknown or malformed field 'gird'")) << e5;
@@ -251,11 +260,117 @@ TEST(Config, AnExtendingConfigReplacesAnExperimentByName) {
   dir.write("base.yaml",
             "experiments:\n  a:\n    target: size\n    grid:\n      scene.phi: [0.78, 0.8]\n"
             "  b:\n    target: size\n    grid:\n      scene.D: [8, 12]\n");
-  std::string child = dir.write(
-      "child.yaml", "extends: base.yaml\nexperiments:\n  a:\n    target: size\n    grid:\n"
-                    "      scene.phi: [0.8]\n");
+  std::string child =
+      dir.write("child.yaml",
+                "extends: base.yaml\nexperiments:\n  a:\n    target: size\n    grid:\n"
+                "      scene.phi: [0.8]\n");
   Config c = load_config(child, paper_schema());
   ASSERT_EQ(c.experiments().size(), 2u);
   EXPECT_EQ(c.experiments().at("a").points().size(), 1u);
   EXPECT_EQ(c.experiments().at("b").points().size(), 2u);
+}
+
+// What YAML would let through silently, or a reader would crash on, refused
+// with the file and line of each cause.
+TEST(Config, DuplicateKeysSectionsAndExtendsAreRefusedWithBothLines) {
+  EXPECT_TRUE(contains(error_of("scene:\n  phi: 0.8\n  phi: 0.82\n"),
+                       "bad.yaml:3:3: 'scene.phi' is given twice in one mapping (first at "
+                       "bad.yaml:2:3)"));
+  EXPECT_TRUE(contains(error_of("scene:\n  phi: 0.8\ndrag:\n  force: 0.02\nscene:\n  N: 4000\n"),
+                       "bad.yaml:5:1: 'scene' is given twice in one mapping (first at "
+                       "bad.yaml:1:1)"));
+  EXPECT_TRUE(contains(error_of("extends: a.yaml\nextends: b.yaml\n"),
+                       "bad.yaml:2:1: 'extends' is given twice"));
+  EXPECT_TRUE(contains(error_of("experiments:\n  x:\n    target: steady\n    target: drag\n"),
+                       "bad.yaml:4:5: 'experiments.x.target' is given twice"));
+  EXPECT_TRUE(contains(
+      error_of("experiments:\n  x:\n    target: steady\n    grid:\n      drag.force: [0.02]\n"
+               "      drag.force: [0.03]\n"),
+      "bad.yaml:6:7: 'experiments.x.grid.drag.force' is given twice"));
+}
+
+TEST(Config, EmptyFilesDirectoriesAndEmptyGridsAreRefused) {
+  TempDir dir;
+  for (const char* text : {"", "# only\n# comments\n", "\n\n"}) {
+    const std::string p = dir.write("empty.yaml", text);
+    try {
+      load_config(p, paper_schema());
+      FAIL() << "accepted '" << text << "'";
+    } catch (const ConfigError& e) {
+      EXPECT_TRUE(contains(e.what(), "empty.yaml: the config is empty")) << e.what();
+    }
+  }
+  try {
+    load_config(dir.path.string(), paper_schema());
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_TRUE(contains(e.what(), "is a directory, not a config file")) << e.what();
+  }
+  const std::string ext = dir.write("ext.yaml", "extends: " + dir.path.string() + "\n");
+  try {
+    load_config(ext, paper_schema());
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_TRUE(contains(e.what(), "ext.yaml:1:10: '")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "is a directory")) << e.what();
+  }
+  EXPECT_TRUE(contains(error_of("experiments:\n  x:\n    target: steady\n    grid: {}\n"),
+                       "bad.yaml:4:5: experiment x: grid is empty"));
+}
+
+TEST(Config, QuotedNumbersAndBadUtf8AreRefusedWithTheirLine) {
+  EXPECT_TRUE(contains(error_of("scene:\n  phi: \"0.80\"\n"),
+                       "bad.yaml:2: scene.phi = \"0.80\" is a quoted string: expected a number"));
+  EXPECT_TRUE(contains(error_of("scene:\n  N: '4000'\n"), "scene.N = \"4000\" is a quoted string"));
+  EXPECT_TRUE(contains(error_of("fig3:\n  Delta: [15.0, \"20\"]\n"),
+                       "fig3.Delta = \"20\" is a quoted string"));
+  EXPECT_TRUE(contains(error_of("contact:\n  rotation: \"true\"\n"), "is a quoted string"));
+  // A quoted string where a string is asked for is fine.
+  EXPECT_EQ(error_of("bottom:\n  law: \"sign\"\n"), "");
+  EXPECT_TRUE(contains(error_of("bottom:\n  law: caf\xe9\n"),
+                       "bad.yaml:2:11: not valid UTF-8 (byte 0xe9)"));
+  EXPECT_TRUE(
+      contains(error_of("# \xc0\xaf overlong\n"), "bad.yaml:1:3: not valid UTF-8 (byte 0xc0)"));
+  EXPECT_EQ(error_of("# caf\xc3\xa9 \xe2\x80\x94 fine\n"), "");
+}
+
+TEST(Config, EveryNumberHasAFiniteBoundAndRelatedKeysAreCheckedTogether) {
+  for (const auto& spec : paper_schema().specs())
+    if (spec.type != granudrag::io::ValueType::Bool &&
+        spec.type != granudrag::io::ValueType::String) {
+      ASSERT_TRUE(spec.range.min && spec.range.max) << spec.key;
+      EXPECT_TRUE(std::isfinite(*spec.range.max)) << spec.key;
+    }
+  EXPECT_TRUE(contains(error_of("drag:\n  max_time: 1e308\n"),
+                       "bad.yaml:2: drag.max_time = 1e+308 is out of range"));
+  EXPECT_TRUE(contains(error_of("equilibrate:\n  max_time: 1e308\n"), "is out of range"));
+  EXPECT_TRUE(contains(error_of("drag:\n  min_time: 9000.0\n  max_time: 8000.0\n"),
+                       "bad.yaml:2: drag.min_time = 9000.0 is above drag.max_time = 8000.0 (set "
+                       "at bad.yaml:3"));
+  EXPECT_TRUE(contains(error_of("drag:\n  sample_interval: 1e-4\n  max_time: 1e6\n"),
+                       "asks for 1e+10 samples; allowed at most 1e8"));
+}
+
+TEST(Config, ABadValueInABaseNamesTheLineThatSetsItAgain) {
+  TempDir dir;
+  dir.write("base.yaml", "scene:\n  phi: 0.99\n");
+  const std::string child = dir.write("child.yaml", "extends: base.yaml\nscene:\n  phi: 0.8\n");
+  try {
+    load_config(child, paper_schema());
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_TRUE(contains(e.what(), "base.yaml:2: scene.phi = 0.99 is out of range")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "child.yaml:3 sets it to 0.8")) << e.what();
+  }
+  // A rule across keys names where each of them was set.
+  dir.write("d.yaml", "scene:\n  D: 25.0\n");
+  const std::string over = dir.write("over.yaml", "extends: d.yaml\nscene:\n  Delta: 20.0\n");
+  try {
+    load_config(over, paper_schema());
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_TRUE(contains(e.what(), "over.yaml:3: scene.Delta = 20.0 is out of range")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "(D set at " + (dir.path / "d.yaml").string() + ":2"))
+        << e.what();
+  }
 }

@@ -9,6 +9,7 @@
 #include "test_support.h"
 
 using granudrag::testing::TempDir;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -105,4 +106,40 @@ TEST(Cli, StatusExplainsAStaleTask) {
   EXPECT_EQ(r.code, 0);
   EXPECT_TRUE(contains(r.output, "stale\tsize")) << r.output;
   EXPECT_TRUE(contains(r.output, "key scene.phi changed 0.8 -> 0.82")) << r.output;
+}
+
+// What the keys alone show wrong is refused before anything runs: exit 2,
+// file:line, key and value, and not one artifact written (the stages would
+// have found each of these only once their upstream was computed).
+TEST(Cli, ProblemsTheKeysShowAreRefusedBeforeAnythingRuns) {
+  TempDir dir;
+  const std::string ci = std::string(GRANUDRAG_SOURCE_DIR) + "/configs/ci.yaml";
+  struct Case {
+    std::string yaml, expect, target = "drag";
+  };
+  const std::vector<Case> cases = {
+      {"scene:\n  Delta: 90.0\n", "bad.yaml:3: scene.Delta = 90.0 (box 62.0 d x"},
+      {"scene:\n  phi: 0.89\n", "bad.yaml:3: scene.phi = 0.89 is above what this bidisperse mix"},
+      {"scene:\n  N: 10\n", "bad.yaml:3: scene.N = 10 with scene.phi = 0.8: the system size"},
+      {"integration:\n  dt: 0.5\n",
+       "bad.yaml:3: integration.dt = 0.5: time step dt = 0.5 t0 is "
+       "beyond the stability bound"},
+      {"drag:\n  force: 5.0\n", "bad.yaml:3: drag.force = 5.0 is out of range"},
+      {"experiments:\n  sweep:\n    target: drag\n    grid:\n      scene.Delta: [20.0, 95.0]\n",
+       "(experiment sweep): scene.Delta = 95.0", "sweep"},
+  };
+  for (const auto& c : cases) {
+    const std::string path = (dir.path / "bad.yaml").string();
+    std::ofstream(path) << "extends: " << ci << "\n" << c.yaml;
+    const fs::path cache = dir.path / "cache";
+    Result r = sh("run " + path + " --target " + c.target + " --cache " + cache.string() +
+                  " --out " + (dir.path / "out").string());
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_TRUE(contains(r.output, c.expect)) << r.output;
+    std::size_t artifacts = 0;
+    if (fs::exists(cache))
+      for (const auto& e : fs::recursive_directory_iterator(cache))
+        artifacts += e.path().extension() == ".h5";
+    EXPECT_EQ(artifacts, 0u) << c.yaml;
+  }
 }
