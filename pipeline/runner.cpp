@@ -141,6 +141,16 @@ TaskOutcome compute_task(const Task& t, const TaskGraph& graph, ArtifactStore& s
   const std::string& stage = t.stage->name();
   auto warn = [&](const std::string& w) { board.log(w); };
   try {
+    // A cached artifact needs no lock: reading a complete cache works on a
+    // read-only file system (a published cache, a shared folder). Only a
+    // task that must compute takes the lock, and then looks again, since
+    // another process may have written it meanwhile.
+    if (!forced && store.check(stage, t.key) == ArtifactState::Valid) {
+      out.kind = TaskOutcome::Kind::Cached;
+      out.path = store.path_for(stage, t.key);
+      out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return out;
+    }
     ArtifactLock lock;
     if (options.lock_artifacts) lock = store.lock(stage, t.key);
     if (!forced) {
@@ -155,9 +165,20 @@ TaskOutcome compute_task(const Task& t, const TaskGraph& graph, ArtifactStore& s
     std::map<std::string, const io::ArtifactData*> inputs;
     for (const auto& [name, up] : t.inputs) {
       auto data = store.load(up->stage->name(), up->key, warn);
-      if (!data)
-        throw std::runtime_error("input " + up->label + " (" + up->key.substr(0, 12) +
-                                 ") vanished from the cache");
+      if (!data) {
+        // Removed (or damaged and removed) since it was made or found: make
+        // it again rather than fail everything below it.
+        board.log(t.label + ": input " + up->label + " vanished from the cache; recomputing it");
+        const TaskOutcome again = compute_task(*up, graph, store, options, board, false);
+        if (again.kind == TaskOutcome::Kind::Failed)
+          throw std::runtime_error(
+              "input " + up->label + " (" + up->key.substr(0, 12) +
+              ") vanished from the cache and could not be recomputed: " + again.message);
+        data = store.load(up->stage->name(), up->key, warn);
+        if (!data)
+          throw std::runtime_error("input " + up->label + " (" + up->key.substr(0, 12) +
+                                   ") vanished from the cache twice");
+      }
       loaded.emplace(name, std::move(*data));
     }
     for (auto& [name, d] : loaded) inputs[name] = &d;

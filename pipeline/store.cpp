@@ -24,7 +24,10 @@ namespace fs = std::filesystem;
 
 ArtifactLock::ArtifactLock(const fs::path& path) {
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw std::runtime_error("cannot open lock file " + path.string());
+  if (fd_ < 0)
+    throw std::runtime_error("cannot open lock file " + path.string() + ": " +
+                             std::strerror(errno) +
+                             " (a task that must be computed needs a writable cache)");
   while (::flock(fd_, LOCK_EX) != 0) {
     if (errno != EINTR) {
       ::close(fd_);

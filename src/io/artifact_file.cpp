@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <hdf5.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
@@ -501,36 +502,76 @@ void write_artifact_file(const std::string& path, const ArtifactData& data) {
   if (::close(fd) != 0) throw ArtifactFileError("cannot write " + path + ": " + system_reason());
 }
 
-ArtifactData parse_artifact_bytes(const std::vector<std::uint8_t>& bytes, const std::string& what,
-                                  bool* verified) {
-  const bool checked = verify_header(bytes, what);
-  if (verified) *verified = checked;
-  std::lock_guard<std::mutex> lock(hdf5_mutex());
+namespace {
+
+// Parses the HDF5 part of `bytes`; the caller holds hdf5_mutex().
+ArtifactData parse_locked(const std::vector<std::uint8_t>& bytes, bool with_header,
+                          const std::string& what, bool attributes_only) {
   silence_hdf5();
   ArtifactData data;
-  Handle fapl(memory_fapl(&bytes, checked), H5Pclose);
+  Handle fapl(memory_fapl(&bytes, with_header), H5Pclose);
   Handle file(H5Fopen(image_name().c_str(), H5F_ACC_RDONLY, fapl), H5Fclose);
   fail_if(file < 0, "cannot open " + what + " as HDF5 (truncated or not an artifact)");
   for (const auto& [k, v] : read_all_string_attributes(file)) data.set_attribute(k, v);
+  if (attributes_only) return data;
   VisitState st{&data, {}};
   herr_t rc = H5Ovisit2(file, H5_INDEX_NAME, H5_ITER_INC, visit_object, &st, H5O_INFO_BASIC);
   fail_if(rc < 0, what + ": " + (st.error.empty() ? "cannot walk the file" : st.error));
   return data;
 }
 
+// An older file has no checksum to vouch for it, and libhdf5 may crash on a
+// damaged one: parse it first in a child process, where a crash takes only
+// the child down. The parent holds hdf5_mutex() across fork(), so no other
+// thread of it is inside HDF5 when the child's copy of the library starts.
+void parse_in_child_first(const std::vector<std::uint8_t>& bytes, const std::string& what,
+                          bool attributes_only) {
+  const pid_t pid = ::fork();
+  if (pid < 0) throw ArtifactFileError(what + ": cannot fork to check it: " + system_reason());
+  if (pid == 0) {
+    int rc = 1;
+    try {
+      parse_locked(bytes, false, what, attributes_only);
+      rc = 0;
+    } catch (...) {
+    }
+    ::_exit(rc);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) throw ArtifactFileError(what + ": cannot wait for its check");
+  if (WIFSIGNALED(status))
+    throw ArtifactFileError(what +
+                            ": an artifact without a checksum block that crashes the HDF5 "
+                            "parser (signal " +
+                            std::to_string(WTERMSIG(status)) + "): damaged");
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw ArtifactFileError("cannot open " + what +
+                            " as HDF5 (an artifact without a checksum block; damaged)");
+}
+
+ArtifactData parse_checked(const std::vector<std::uint8_t>& bytes, const std::string& what,
+                           bool* verified, bool attributes_only) {
+  const bool checked = verify_header(bytes, what);
+  if (verified) *verified = checked;
+  std::lock_guard<std::mutex> lock(hdf5_mutex());
+  if (!checked) parse_in_child_first(bytes, what, attributes_only);
+  return parse_locked(bytes, checked, what, attributes_only);
+}
+
+}  // namespace
+
+ArtifactData parse_artifact_bytes(const std::vector<std::uint8_t>& bytes, const std::string& what,
+                                  bool* verified) {
+  return parse_checked(bytes, what, verified, false);
+}
+
 ArtifactData read_artifact_file(const std::string& path, bool* verified) {
-  return parse_artifact_bytes(read_whole_file(path), path, verified);
+  return parse_checked(read_whole_file(path), path, verified, false);
 }
 
 std::map<std::string, std::string> read_artifact_attributes(const std::string& path) {
-  const std::vector<std::uint8_t> bytes = read_whole_file(path);
-  const bool checked = verify_header(bytes, path);
-  std::lock_guard<std::mutex> lock(hdf5_mutex());
-  silence_hdf5();
-  Handle fapl(memory_fapl(&bytes, checked), H5Pclose);
-  Handle file(H5Fopen(image_name().c_str(), H5F_ACC_RDONLY, fapl), H5Fclose);
-  fail_if(file < 0, "cannot open " + path + " as HDF5 (truncated or not an artifact)");
-  return read_all_string_attributes(file);
+  return parse_checked(read_whole_file(path), path, nullptr, true).attributes();
 }
 
 }  // namespace granudrag::io

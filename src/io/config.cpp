@@ -729,6 +729,17 @@ struct Loader {
       problems.push_back(origin + ": '" + shown + "' is a directory, not a config file");
       return {};
     }
+    // A device or a pipe (/dev/zero, a FIFO) would be read forever.
+    if (!fs::is_regular_file(st)) {
+      problems.push_back(origin + ": '" + shown + "' is not a regular file");
+      return {};
+    }
+    constexpr std::uintmax_t kMaxConfigBytes = 1u << 20;
+    if (const auto size = fs::file_size(path, ec); !ec && size > kMaxConfigBytes) {
+      problems.push_back(origin + ": '" + shown + "' is " + std::to_string(size) +
+                         " bytes; a config file is at most 1 MiB");
+      return {};
+    }
     if (visiting.count(canon.string())) {
       problems.push_back(from.str() + ": 'extends' forms a cycle through " + shown);
       return {};

@@ -1,9 +1,11 @@
 // The granudrag command as a user runs it: exit codes, messages, caching.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "test_support.h"
@@ -142,4 +144,55 @@ TEST(Cli, ProblemsTheKeysShowAreRefusedBeforeAnythingRuns) {
         artifacts += e.path().extension() == ".h5";
     EXPECT_EQ(artifacts, 0u) << c.yaml;
   }
+}
+
+// A complete cache on a read-only file system (a published cache, a shared
+// folder): run (which exports the figure), status, show and report read it
+// and write nothing into it; a task that must compute fails with the reason.
+// Read-only by a bind mount in a private mount namespace (root ignores file
+// modes), or by file modes for a user who is not root.
+TEST(Cli, AReadOnlyCompleteCacheIsReadAndExported) {
+  TempDir dir;
+  const std::string ci = std::string(GRANUDRAG_SOURCE_DIR) + "/configs/ci.yaml";
+  const fs::path cache = dir.path / "cache";
+  Result made = sh("run " + ci + " --target fig1 --cache " + cache.string() + " --out " +
+                   (dir.path / "first").string());
+  ASSERT_EQ(made.code, 0) << made.output;
+  const std::string bin = std::string(GRANUDRAG_BINARY_DIR) + "/granudrag";
+  const std::string out = (dir.path / "out").string();
+  const std::string log = (dir.path / "log").string();
+  const std::string commands =
+      bin + " run " + ci + " --target fig1 --cache " + cache.string() + " --out " + out + " > " +
+      log + ".run 2>&1; echo $? >> " + log + ".run; " + bin + " status " + ci +
+      " --target fig1 --cache " + cache.string() + " > " + log + ".status 2>&1; echo $? >> " + log +
+      ".status; " + bin + " report " + ci + " --cache " + cache.string() + " --out " + out + " > " +
+      log + ".report 2>&1; echo $? >> " + log + ".report; " + bin + " run " + ci +
+      " --target pack --force pack --cache " + cache.string() + " > " + log +
+      ".compute 2>&1; echo $? >> " + log + ".compute";
+  std::string wrapped;
+  if (::geteuid() == 0) {
+    wrapped = "unshare -rm sh -c 'mount --bind " + cache.string() + " " + cache.string() +
+              " && mount -o remount,bind,ro " + cache.string() + " " + cache.string() + " && " +
+              commands + "' 2>/dev/null";
+  } else {
+    wrapped =
+        "chmod -R a-w " + cache.string() + " && (" + commands + "); chmod -R u+w " + cache.string();
+  }
+  if (std::system(wrapped.c_str()) != 0 || !fs::exists(log + ".run"))
+    GTEST_SKIP() << "cannot make the cache read-only here (no private mount namespace)";
+  auto read = [](const std::string& p) {
+    std::ifstream in(p);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  const std::string run = read(log + ".run"), status = read(log + ".status");
+  const std::string report = read(log + ".report"), compute = read(log + ".compute");
+  EXPECT_TRUE(contains(run, "0 computed")) << run;
+  EXPECT_TRUE(run.size() >= 2 && run.substr(run.size() - 2) == "0\n") << run;
+  EXPECT_TRUE(fs::exists(dir.path / "out" / "fig1.png"));
+  EXPECT_TRUE(status.size() >= 2 && status.substr(status.size() - 2) == "0\n") << status;
+  EXPECT_TRUE(report.size() >= 2 && report.substr(report.size() - 2) == "0\n") << report;
+  EXPECT_TRUE(fs::exists(dir.path / "out" / "reproduction.md"));
+  EXPECT_TRUE(contains(compute, "Read-only file system") || contains(compute, "Permission denied"))
+      << compute;
+  EXPECT_TRUE(compute.size() >= 2 && compute.substr(compute.size() - 2) == "1\n") << compute;
 }

@@ -76,19 +76,35 @@ TEST(DemStages, StateSurvivesTheArtifactRoundTrip) {
   EXPECT_EQ(dem::hash_state(pipeline::get_state(again, "state")), dem::hash_state(s));
 }
 
-TEST(DemStages, AnUnstableTimeStepIsRefusedAndWritesNothing) {
-  TempDir a;
+TEST(DemStages, AnUnstableTimeStepIsRefusedBeforeAnythingRuns) {
   io::Config cfg = ci_config().with({{"integration.dt", 2.0}}, "test");
-  auto g = pipeline::TaskGraph::build(cfg, {"equilibrate"});
-  auto s = run_to("equilibrate", a.path, 1, g);
-  EXPECT_FALSE(s.ok());
-  const pipeline::Task* eq = g.find_by_label("equilibrate");
-  ASSERT_TRUE(eq);
-  EXPECT_EQ(s.outcomes[eq->index].kind, pipeline::TaskOutcome::Kind::Failed);
-  EXPECT_NE(s.outcomes[eq->index].message.find("dt"), std::string::npos)
-      << s.outcomes[eq->index].message;
+  try {
+    pipeline::TaskGraph::build(cfg, {"equilibrate"});
+    FAIL() << "an unstable dt was accepted";
+  } catch (const io::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("test: integration.dt = 2.0: time step dt = 2 t0 is "
+                                         "beyond the stability bound"),
+              std::string::npos)
+        << e.what();
+  }
+  // The stage refuses it too, should it ever be handed one.
+  TempDir a;
+  io::Config ok = ci_config();
+  auto g = pipeline::TaskGraph::build(ok, {"pack"});
+  ASSERT_TRUE(run_to("pack", a.path, 1, g).ok());
   pipeline::ArtifactStore store(a.path);
-  EXPECT_EQ(store.check("equilibrate", eq->key), pipeline::ArtifactState::Missing);
+  const pipeline::Task* size = g.find_by_label("size");
+  const pipeline::Task* pack = g.find_by_label("pack");
+  auto size_data = store.load("size", size->key);
+  auto pack_data = store.load("pack", pack->key);
+  ASSERT_TRUE(size_data && pack_data);
+  struct Quiet final : pipeline::TaskProgress {
+    void update(double, double, const std::string&) override {}
+    void note(const std::string&) override {}
+  } progress;
+  pipeline::StageContext ctx(*pipeline::find_stage("equilibrate"), cfg,
+                             {{"size", &*size_data}, {"pack", &*pack_data}}, progress, 1);
+  EXPECT_THROW(pipeline::find_stage("equilibrate")->run(ctx), std::invalid_argument);
 }
 
 TEST(DemStages, IntruderDensitySetsTheIntruderMass) {

@@ -102,8 +102,8 @@ TEST(Graph, SweepPointsShareTasksAndGetCanonicalLabels) {
 }
 
 TEST(Graph, AnExperimentWithAnUnknownStageOrABadPointIsAConfigError) {
-  io::Config c = io::parse_config("experiments:\n  x:\n    target: sizes\n", "t.yaml",
-                                  model::paper_schema());
+  io::Config c =
+      io::parse_config("experiments:\n  x:\n    target: sizes\n", "t.yaml", model::paper_schema());
   try {
     pipeline::TaskGraph::build(c, {});
     FAIL();
@@ -113,8 +113,8 @@ TEST(Graph, AnExperimentWithAnUnknownStageOrABadPointIsAConfigError) {
         << e.what();
   }
   io::Config d = io::parse_config(
-      "experiments:\n  x:\n    target: size\n    grid:\n      scene.Delta: [8, 15]\n",
-      "t.yaml", model::paper_schema());
+      "experiments:\n  x:\n    target: size\n    grid:\n      scene.Delta: [8, 15]\n", "t.yaml",
+      model::paper_schema());
   try {
     pipeline::TaskGraph::build(d, {"x"});
     FAIL();

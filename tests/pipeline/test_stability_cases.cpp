@@ -129,10 +129,16 @@ TEST(StabilityCases, PackingFractionRange) {
     EXPECT_NEAR(pack.scalar("phi"), phi, 1e-3);
     EXPECT_LE(pack.scalar("max_overlap"), 1e-3);
   }
-  Outcome o = run(ci_config().with({{"scene.phi", 0.86}}, "test"), "equilibrate", cache.path);
+  // Above the packer's limit (phi_J ~ 0.842) but below what the keys alone
+  // refuse (0.845): only packing finds it, and writes nothing.
+  Outcome o = run(ci_config().with({{"scene.phi", 0.845}}, "test"), "equilibrate", cache.path);
   EXPECT_FALSE(o.ok);
-  EXPECT_NE(o.failure.find("jammed at phi = 0.86"), std::string::npos) << o.failure;
+  EXPECT_NE(o.failure.find("jammed at phi = 0.845"), std::string::npos) << o.failure;
   EXPECT_EQ(o.by_stage.count("pack"), 0u) << "a failed packing wrote an artifact";
+  // Beyond it: refused before anything runs.
+  EXPECT_THROW(
+      pipeline::TaskGraph::build(ci_config().with({{"scene.phi", 0.86}}, "test"), {"equilibrate"}),
+      io::ConfigError);
 }
 
 }  // namespace

@@ -256,32 +256,36 @@ TEST_F(Slurm, CiProfileIsBitIdenticalToTheLocalRun) {
 }
 
 TEST_F(Slurm, FailedJobIsReportedWithItsIdAndLogAndBlocksItsDependents) {
-  // A drag force this large throws in the drag stage at run time (the
-  // overlap watchdog): the failure comes from the job itself.
-  fs::path broken = write_overlay(dir.path, "broken", "  force: 1000.0\n" + kShortDrag);
+  // phi = 0.845 passes the checks made before anything runs (the packer's
+  // limit is about 0.842) but the packing jams in the job, which only
+  // running finds: the failure comes from the job itself.
+  fs::path broken =
+      write_overlay(dir.path, "broken", "  force: 0.05\n" + kShortDrag, "scene:\n  phi: 0.845\n");
   Result r = run_granudrag(slurm_run(broken, "steady"));
   EXPECT_EQ(r.code, 1) << r.output;
-  EXPECT_TRUE(std::regex_search(r.output, std::regex("drag: FAILED: SLURM job [0-9]+ FAILED, "
+  EXPECT_TRUE(std::regex_search(r.output, std::regex("pack: FAILED: SLURM job [0-9]+ FAILED, "
                                                      "exit code 1:0")))
       << r.output;
-  EXPECT_TRUE(contains(r.output, "/slurm/drag-")) << r.output;  // the log it quotes
-  EXPECT_TRUE(contains(r.output, "| granudrag run-task: drag: FAILED: dem: instability"))
+  EXPECT_TRUE(contains(r.output, "/slurm/pack-")) << r.output;  // the log it quotes
+  EXPECT_TRUE(contains(r.output, "| granudrag run-task: pack: FAILED: dem: packing is jammed"))
       << r.output;
-  EXPECT_TRUE(contains(r.output, "steady: not run: drag did not complete")) << r.output;
-  EXPECT_TRUE(contains(r.output, "3 computed, 0 cached, 1 failed, 1 skipped")) << r.output;
-  EXPECT_FALSE(contains(r.output, "steady: submitted")) << r.output;
-  EXPECT_FALSE(fs::exists(cache / "steady") && !fs::is_empty(cache / "steady"));
+  EXPECT_TRUE(contains(r.output, "equilibrate: not run: pack did not complete")) << r.output;
+  EXPECT_TRUE(contains(r.output, "1 computed, 0 cached, 1 failed, 3 skipped")) << r.output;
+  EXPECT_FALSE(contains(r.output, "equilibrate: submitted")) << r.output;
+  EXPECT_FALSE(fs::exists(cache / "pack") && !fs::is_empty(cache / "pack") &&
+               fs::directory_iterator(cache / "pack")->path().extension() == ".h5");
 
-  // After the fix only what is missing runs.
-  fs::path fixed = write_overlay(dir.path, "fixed", "  force: 0.05\n" + kShortDrag);
+  // After the fix (a larger overlap tolerance) only what is missing runs.
+  fs::path fixed = write_overlay(dir.path, "fixed", "  force: 0.05\n" + kShortDrag,
+                                 "scene:\n  phi: 0.845\npack:\n  max_overlap: 0.01\n");
   Result second = run_granudrag(slurm_run(fixed, "steady"));
   ASSERT_EQ(second.code, 0) << second.output;
-  EXPECT_TRUE(contains(second.output, "5 task(s): 2 computed, 3 cached")) << second.output;
-  EXPECT_EQ(count_of(second.output, "submitted as SLURM job"), 2) << second.output;
-  EXPECT_TRUE(contains(second.output, "drag: submitted as SLURM job")) << second.output;
-  EXPECT_TRUE(contains(second.output, "steady: submitted as SLURM job")) << second.output;
-  for (const char* stage : {"size", "pack", "equilibrate"})
-    EXPECT_TRUE(contains(second.output, std::string(stage) + ": cached")) << second.output;
+  EXPECT_TRUE(contains(second.output, "5 task(s): 4 computed, 1 cached")) << second.output;
+  EXPECT_EQ(count_of(second.output, "submitted as SLURM job"), 4) << second.output;
+  for (const char* stage : {"pack", "equilibrate", "drag", "steady"})
+    EXPECT_TRUE(contains(second.output, std::string(stage) + ": submitted as SLURM job"))
+        << second.output;
+  EXPECT_TRUE(contains(second.output, "size: cached")) << second.output;
 }
 
 TEST_F(Slurm, InterruptedSubmitterResumesWithoutComputingAnythingTwice) {
