@@ -198,3 +198,36 @@ TEST(Runner, ExportsAreWrittenFromFreshAndCachedArtifacts) {
   EXPECT_TRUE(fs::exists(dir.path / "out" / "figdemo.csv"));
   EXPECT_EQ(stage.runs, 1);
 }
+
+// An input that disappears from the cache between being found and being
+// read (another user cleaned the cache, a damaged file was removed) is made
+// again, with everything it needs, instead of failing what depends on it.
+TEST(Runner, AnInputThatVanishesMidRunIsRecomputed) {
+  TempDir dir;
+  CountingStage a("vanish_a", {}, {"scene.phi"});
+  CountingStage b("vanish_b", {"vanish_a"}, {"scene.D"});
+  CountingStage c("vanish_c", {"vanish_b"}, {});
+  auto resolve = [&](const std::string& n) -> const pipeline::Stage* {
+    return n == "vanish_a" ? &a : n == "vanish_b" ? &b : n == "vanish_c" ? &c : nullptr;
+  };
+  pipeline::TaskGraph g(resolve);
+  const pipeline::Task& tc = g.add(c, io::Config(model::paper_schema()));
+  const pipeline::Task* tb = tc.inputs.at("vanish_b");
+  const pipeline::Task* ta = tb->inputs.at("vanish_a");
+  pipeline::ArtifactStore store(dir.path);
+  std::ostringstream log;
+  pipeline::ProgressBoard board(log, false);
+  pipeline::RunOptions opt;
+  ASSERT_TRUE(pipeline::run_graph(g, store, opt, board).ok());
+  // Both upstream artifacts go; c is asked for again (forced).
+  fs::remove(store.path_for("vanish_b", tb->key));
+  fs::remove(store.path_for("vanish_a", ta->key));
+  const auto out = pipeline::compute_task(tc, g, store, opt, board, true);
+  EXPECT_EQ(out.kind, pipeline::TaskOutcome::Kind::Computed) << out.message;
+  EXPECT_EQ(a.runs, 2);
+  EXPECT_EQ(b.runs, 2);
+  EXPECT_EQ(c.runs, 2);
+  EXPECT_EQ(store.check("vanish_a", ta->key), pipeline::ArtifactState::Valid);
+  EXPECT_NE(log.str().find("vanished from the cache; recomputing it"), std::string::npos)
+      << log.str();
+}
