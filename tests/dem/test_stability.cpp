@@ -2,7 +2,8 @@
 // engine level: every case ends in a correct result or a clear error, and
 // no state ever holds a NaN.
 //   - stiff contacts, k_n x100 and x1e4, with the automatic time step: the
-//     step follows t_c, and e_n matches the damped oscillator;
+//     step follows t_c, and e_n matches the damped oscillator (written out
+//     in this file, not taken from the engine);
 //   - a step beyond a stability bound is refused, naming the bound;
 //   - damping from e_n -> 1 (eta = 0: energy kept) to e_n -> 0 (critical and
 //     over-damped: the automatic step stays inside the dashpot limit, which
@@ -33,6 +34,23 @@ bool all_finite(const State& s) {
   return true;
 }
 
+// The damped linear oscillator of one small-small contact, written out here
+// rather than taken from the engine: m_eff = m/2 = 0.5, gamma = eta/(2 m_eff),
+// omega = sqrt(k/m_eff - gamma^2); the contact lasts t_c = pi/omega and the
+// rebound speed is exp(-gamma t_c) of the approach speed. Over-damped
+// (omega^2 <= 0): the pair never rebounds, e = 0.
+struct Oscillator {
+  double t_c, e;
+};
+Oscillator small_small_oscillator(double k, double eta) {
+  const double m_eff = 0.5;
+  const double gamma = eta / (2.0 * m_eff);
+  const double w2 = k / m_eff - gamma * gamma;
+  if (w2 <= 0.0) return {std::numeric_limits<double>::infinity(), 0.0};
+  const double w = std::sqrt(w2);
+  return {M_PI / w, std::exp(-gamma * M_PI / w)};
+}
+
 // Phase-averaged small-small restitution against the damped oscillator.
 struct Restitution {
   double mean_rel_error;
@@ -45,7 +63,7 @@ Restitution small_small_restitution(const ContactParams& c) {
   const Scene scene = head_on(Partner::Small, 0.0, 0.1).scene;
   const double dt = automatic_time_step(scene, p);
   const PhaseScan r = phase_scan(Partner::Small, dt, p, 8);
-  return {r.mean, restitution_coefficient(c.kn, c.eta_n, 0.5), dt};
+  return {r.mean, small_small_oscillator(c.kn, c.eta_n).e, dt};
 }
 
 TEST(Stability, StiffContactsTakeTheirOwnStepAndKeepRestitution) {
@@ -54,10 +72,14 @@ TEST(Stability, StiffContactsTakeTheirOwnStepAndKeepRestitution) {
     c.kn = k;
     c.kt = k;
     const Restitution r = small_small_restitution(c);
-    // The step follows t_c of the stiff pair, t_c/50 (the caps do not bind).
-    EXPECT_NEAR(r.dt, collision_time(k, 1.0, 0.5) / 50.0, 1e-15 * r.dt) << "k_n = " << k;
-    // eta = 1 is lighter damping on a stiffer spring: e_n = 0.73 and 0.969.
-    EXPECT_LT(std::fabs(r.mean_rel_error), 0.01) << "k_n = " << k << ", exact " << r.exact;
+    // The step follows t_c of the stiff pair, t_c/50 (the caps do not bind):
+    // t_c = pi / sqrt(2k - 1), 0.2227 and 0.02221 t0.
+    const Oscillator o = small_small_oscillator(k, 1.0);
+    EXPECT_NEAR(r.dt, o.t_c / 50.0, 1e-12 * r.dt) << "k_n = " << k;
+    // eta = 1 is lighter damping on a stiffer spring: e_n = 0.8004 and 0.9780,
+    // measured to 5e-4 and 5e-5 (relative); 1% fails any factor on gamma.
+    EXPECT_NEAR(r.exact, k == 100.0 ? 0.8004 : 0.9780, 1e-4) << "k_n = " << k;
+    EXPECT_LT(std::fabs(r.mean_rel_error), 2e-3) << "k_n = " << k << ", exact " << r.exact;
     std::printf("k_n = %g: dt = %.4g, e_n exact %.4f, phase-mean error %+.2e\n", k, r.dt, r.exact,
                 r.mean_rel_error);
   }
@@ -110,11 +132,23 @@ TEST(Stability, StrongDampingStaysInsideTheDashpotLimit) {
     const State now = sim.state();
     ASSERT_TRUE(all_finite(now)) << "eta = " << eta;
     const double v_rel = now.vx[0] - now.vx[1];
-    const double e_exact = restitution_coefficient(1.0, eta, 0.5);
-    // Separating speed over the approach speed 0.1, within 0.01 absolute.
-    EXPECT_NEAR(-v_rel / 0.1, e_exact, 0.01) << "eta = " << eta;
-    std::printf("eta = %.4g: dt = %.4g, e_n exact %.4f, measured %.4f\n", eta, dt, e_exact,
-                -v_rel / 0.1);
+    const double e_exact = small_small_oscillator(1.0, eta).e;
+    const double e_measured = -v_rel / 0.1;  // separating over approach speed
+    std::printf("eta = %.4g: dt = %.4g, e_n exact %.4e, measured %.4e\n", eta, dt, e_exact,
+                e_measured);
+    if (e_exact > 0.0) {
+      // Under-damped (eta = 1.3): e_n = 6.5e-4; measured 7.4e-4 (+13%: at
+      // this step gamma dt = 0.12, the split-step dashpot's error). Within
+      // 25%, so a factor 2 on the rebound, or a rebound the wrong way, fails.
+      EXPECT_NEAR(e_exact, 6.5e-4, 0.1e-4);
+      EXPECT_NEAR(e_measured, e_exact, 0.25 * e_exact) << "eta = " << eta;
+    } else {
+      // Critical and over-damped: no rebound at all; the pair may drift
+      // apart only by the tail of the dashpot's push, far below the
+      // under-damped case's 6.5e-4, and never toward each other.
+      EXPECT_GE(e_measured, 0.0) << "eta = " << eta;
+      EXPECT_LT(e_measured, 1e-4) << "eta = " << eta;
+    }
   }
 }
 
