@@ -1,7 +1,7 @@
 # granudrag front door. Two commands set everything up on a fresh Debian 12:
 #   make paper   install missing packages, configure, build, run the paper pipeline
 #   make test    install missing packages, configure, build, run the whole test suite
-# Also: make build, make bench, make format, make clean, and
+# Also: make build, make bench, make fuzz, make format, make clean, and
 #   make figure-references   regenerate figures/reference/ on purpose (docs/figures.md)
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
@@ -12,7 +12,7 @@ CMAKE_FLAGS ?=
 # lack AVX2). Read when the build folder is first configured.
 ARCH ?= $(shell grep -qw avx2 /proc/cpuinfo 2>/dev/null && echo x86-64-v3)
 
-.PHONY: deps configure build test bench format clean figure-references
+.PHONY: deps configure build test bench format clean figure-references fuzz
 .DEFAULT_GOAL := build
 
 deps:
@@ -38,6 +38,17 @@ figure-references: build
 
 bench: build
 	./scripts/bench.sh $(BUILD_DIR)
+
+# libFuzzer on the config loader and the artifact reader, FUZZ_TIME seconds
+# each (both at once, one per core), in a clang + sanitizer build of their
+# own (fuzz/, build-fuzz/); docs/reliability.md.
+FUZZ_TIME ?= 600
+FUZZ_DIR ?= build-fuzz
+fuzz:
+	@./scripts/install-deps.sh --fuzz
+	cmake -S fuzz -B $(FUZZ_DIR) -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++
+	cmake --build $(FUZZ_DIR) -j $(JOBS)
+	./scripts/fuzz.sh $(FUZZ_DIR) $(FUZZ_TIME)
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.h')

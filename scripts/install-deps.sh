@@ -12,6 +12,10 @@ packages=(
   libcairo2-dev librsvg2-bin poppler-utils
   libavformat-dev libavcodec-dev libavutil-dev libswscale-dev ffmpeg
 )
+# `make fuzz` (scripts/install-deps.sh --fuzz): clang with libFuzzer.
+if [ "${1:-}" = "--fuzz" ]; then
+  packages+=(clang libclang-rt-14-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

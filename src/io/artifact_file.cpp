@@ -5,6 +5,13 @@
 #include <hdf5.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+
+#include <csignal>
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#include <sanitizer/common_interface_defs.h>
+#endif
+#endif
 #include <unistd.h>
 
 #include <array>
@@ -246,6 +253,7 @@ std::map<std::string, std::string> read_all_string_attributes(hid_t obj) {
 struct VisitState {
   ArtifactData* data;
   std::string error;
+  std::size_t file_bytes = 0;  // no dataset of a contiguous, uncompressed file is larger
 };
 
 herr_t visit_object(hid_t root, const char* name, const H5O_info_t* info, void* op) {
@@ -260,8 +268,15 @@ herr_t visit_object(hid_t root, const char* name, const H5O_info_t* info, void* 
     std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
     H5Sget_simple_extent_dims(space, dims.data(), nullptr);
     std::uint64_t n = 1;
-    for (auto d : dims) n *= d;
+    for (auto d : dims) {
+      fail_if(d > 0 && n > st->file_bytes / d,
+              std::string("dataset ") + name + " claims more values than the file holds");
+      n *= d;
+    }
     Handle type(H5Dget_type(ds), H5Tclose);
+    const std::size_t element = H5Tget_size(type);
+    fail_if(element == 0 || n > st->file_bytes / element,
+            std::string("dataset ") + name + " claims more bytes than the file holds");
     auto attrs = read_all_string_attributes(ds);
     std::vector<std::uint64_t> shape(dims.begin(), dims.end());
     bool scalar = rank == 0;
@@ -514,7 +529,7 @@ ArtifactData parse_locked(const std::vector<std::uint8_t>& bytes, bool with_head
   fail_if(file < 0, "cannot open " + what + " as HDF5 (truncated or not an artifact)");
   for (const auto& [k, v] : read_all_string_attributes(file)) data.set_attribute(k, v);
   if (attributes_only) return data;
-  VisitState st{&data, {}};
+  VisitState st{&data, {}, bytes.size()};
   herr_t rc = H5Ovisit2(file, H5_INDEX_NAME, H5_ITER_INC, visit_object, &st, H5O_INFO_BASIC);
   fail_if(rc < 0, what + ": " + (st.error.empty() ? "cannot walk the file" : st.error));
   return data;
@@ -529,6 +544,14 @@ void parse_in_child_first(const std::vector<std::uint8_t>& bytes, const std::str
   const pid_t pid = ::fork();
   if (pid < 0) throw ArtifactFileError(what + ": cannot fork to check it: " + system_reason());
   if (pid == 0) {
+    // The child only parses: a crash must end it with its signal, not in a
+    // handler of the parent's (a fuzzer's or a sanitizer's report).
+    for (int sig : {SIGSEGV, SIGBUS, SIGABRT, SIGFPE, SIGILL}) ::signal(sig, SIG_DFL);
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+    __sanitizer_set_death_callback(nullptr);
+#endif
+#endif
     int rc = 1;
     try {
       parse_locked(bytes, false, what, attributes_only);

@@ -1,9 +1,9 @@
 // YAML loading with validation against a Schema; see config.h.
 #include "io/config.h"
 
-// yaml-cpp 0.7's node templates trip GCC 12's -Wdangling-pointer (a known
-// false positive in its iterator code); silence that one warning here only.
-#pragma GCC diagnostic ignored "-Wdangling-pointer"
+// A yaml-cpp map iterator's `->first` / `->second` live in a temporary:
+// nodes taken from them are copied (a Node is a handle), never bound to a
+// reference that outlives the statement.
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -550,7 +550,7 @@ struct Loader {
       Experiment e;
       e.name = it->first.Scalar();
       e.location = at(file, it->first);
-      const YAML::Node& body = it->second;
+      const YAML::Node body = it->second;  // a copy: the iterator's pair is a temporary
       if (!body.IsMap()) {
         problems.push_back(e.location.str() + ": experiment " + e.name +
                            " must be a mapping with target, grid and fixed");
@@ -559,7 +559,7 @@ struct Loader {
       refuse_duplicates(body, "experiments." + e.name, file);
       for (auto f = body.begin(); f != body.end(); ++f) {
         const std::string field = f->first.Scalar();
-        const YAML::Node& v = f->second;
+        const YAML::Node v = f->second;  // a copy: the iterator's pair is a temporary
         if (field == "target" && v.IsScalar()) {
           e.target = v.Scalar();
         } else if (field == "description" && v.IsScalar()) {
@@ -571,16 +571,17 @@ struct Loader {
                                ": grid is empty; give at least one key with a list of values, "
                                "or leave grid out for a single point");
           for (auto g = v.begin(); g != v.end(); ++g) {
-            const std::string key = g->first.Scalar();
-            if (!g->second.IsSequence() || g->second.size() == 0) {
-              problems.push_back(at(file, g->first).str() + ": experiment " + e.name + ": grid." +
-                                 key + " must be a non-empty list of values");
+            const YAML::Node gk = g->first, gv = g->second;  // copies, as above
+            const std::string key = gk.Scalar();
+            if (!gv.IsSequence() || gv.size() == 0) {
+              problems.push_back(at(file, gk).str() + ": experiment " + e.name + ": grid." + key +
+                                 " must be a non-empty list of values");
               continue;
             }
             std::vector<Value> values;
             bool ok = true;
-            for (const auto& el : g->second) {
-              auto val = typed(key, el, g->first, file);
+            for (const auto& el : gv) {
+              auto val = typed(key, el, gk, file);
               if (!val) {
                 ok = false;
                 break;
@@ -609,8 +610,8 @@ struct Loader {
             std::map<std::string, Entry>& out) {
     refuse_duplicates(node, prefix, file);
     for (auto it = node.begin(); it != node.end(); ++it) {
-      const YAML::Node& k = it->first;
-      const YAML::Node& v = it->second;
+      const YAML::Node k = it->first;   // a copy: the iterator's pair is a temporary
+      const YAML::Node v = it->second;  // a copy: the iterator's pair is a temporary
       SourceLocation kloc = at(file, k);
       if (!k.IsScalar()) {
         problems.push_back(kloc.str() + ": keys must be plain names");

@@ -1,0 +1,7 @@
+experiments:
+  x:
+    target: steady
+    grid: {}
+  y:
+    grid:
+      scene.Delta: []

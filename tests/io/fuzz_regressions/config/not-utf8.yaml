@@ -1,0 +1,2 @@
+bottom:
+  law: café
