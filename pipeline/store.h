@@ -14,9 +14,11 @@
 // thread), are fsync'ed and renamed into place, so a reader never sees half a
 // file and an interrupted run leaves nothing behind but a stray temp file
 // (removed on the next write of that key, if its writer's process on this
-// host is gone). Every artifact stores the SHA-256 of its own content; loading
-// recomputes it, and a file that fails to open or to match is reported,
-// removed and treated as missing, never read as valid. Two local processes
+// host is gone). Every artifact file opens with the SHA-256 of its bytes,
+// checked before HDF5 parses them (io/artifact_file.h), and stores the SHA-256
+// of its own content, recomputed on loading; a file that fails either is
+// reported, removed and treated as missing, never read as valid. A valid
+// artifact is read without taking its lock, so a read-only cache works. Two local processes
 // asking for one artifact serialise on its lock file: the second waits, then
 // finds it cached. Across hosts of a shared cache (the slurm executor) no
 // lock is relied on: concurrent writers of one key write distinct temporary
