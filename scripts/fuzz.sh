@@ -21,25 +21,29 @@ if [ -d "$root/build/ci-profile/cache" ]; then
     while read -r f; do cp "$f" "$dir/corpus/artifact/"; done
 fi
 
-# Allocation failures return null as they do without the sanitizer, so that a
-# damaged size field ends in an error, not in the sanitizer's abort.
-export ASAN_OPTIONS=allocator_may_return_null=1:detect_leaks=1
+# An allocation above 1 GiB fails (returns null, or throws bad_alloc) as it
+# would on a machine without that memory, instead of aborting in the
+# sanitizer; libFuzzer's own per-malloc limit is set above that, so that it
+# does not report the child process (which parses an older artifact, where a
+# damaged size field may ask libhdf5 for gigabytes) as a finding: a child's
+# failure only refuses the file. The parent's allocations stay under 1 GiB or
+# fail loudly.
+export ASAN_OPTIONS=allocator_may_return_null=1:max_allocation_size_mb=1024:detect_leaks=1
 
 run() {
   local name=$1 max_len=$2
   # Run from an empty folder: a fuzzed `extends:` names paths relative to it.
   mkdir -p "$dir/run-$name"
   (cd "$dir/run-$name" && "../fuzz_$name" -max_total_time="$seconds" -max_len="$max_len" \
-      -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+      -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=16384 -print_final_stats=1 \
       -artifact_prefix="../crashes/$name-" "../corpus/$name") > "$dir/fuzz-$name.log" 2>&1 || true
 }
 run config 8192 &
 run artifact 1048576 &
 wait
 
-status=0
 {
-  echo "fuzzing, $seconds s per target ($(date -u +%Y-%m-%dT%H:%M:%SZ))"
+  echo "fuzzing, $seconds s per target, finished $(date -u +%Y-%m-%dT%H:%M:%SZ)"
   for name in config artifact; do
     log="$dir/fuzz-$name.log"
     execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | tail -1 | awk '{print $2}')
@@ -49,7 +53,6 @@ status=0
     corp=$(echo "$last" | grep -o 'corp: [0-9]*' | awk '{print $2}')
     crashes=$(find "$dir/crashes" -name "$name-*" | wc -l)
     echo "$name: ${execs:-?} executions, coverage ${cov:-?} edges (${ft:-?} features), corpus ${corp:-?} inputs, $crashes crash(es)"
-    [ "$crashes" -eq 0 ] || status=1
   done
 } | tee "$dir/fuzz-summary.txt"
-exit $status
+[ -z "$(ls -A "$dir/crashes")" ]

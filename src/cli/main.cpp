@@ -357,6 +357,12 @@ int main(int argc, char** argv) {
   } catch (const io::ArtifactFileError& e) {
     std::cerr << "granudrag: " << e.what() << "\n";
     return kExitFailed;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // Outside any task: a folder or file named on the command line (the
+    // cache, the output folder, the config) that cannot be used.
+    std::cerr << "granudrag: cannot use '" << e.path1().string() << "': " << e.code().message()
+              << "\n";
+    return kExitUsage;
   } catch (const std::exception& e) {
     std::cerr << "granudrag: error: " << e.what() << "\n";
     return kExitFailed;

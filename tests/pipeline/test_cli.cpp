@@ -196,3 +196,13 @@ TEST(Cli, AReadOnlyCompleteCacheIsReadAndExported) {
       << compute;
   EXPECT_TRUE(compute.size() >= 2 && compute.substr(compute.size() - 2) == "1\n") << compute;
 }
+
+// A folder on the command line that cannot be used is a usage error (exit
+// 2) naming the folder and the system's reason, not a failed run.
+TEST(Cli, AnUnusableCacheFolderIsAUsageErrorWithItsReason) {
+  const std::string ci = std::string(GRANUDRAG_SOURCE_DIR) + "/configs/ci.yaml";
+  Result r = sh("run " + ci + " --target size --cache /proc/no-such-dir/cache");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "cannot use '/proc/no-such-dir/cache': No such file or directory"))
+      << r.output;
+}
