@@ -41,7 +41,7 @@ double wrap(double x, double lx) {
 class FigChainStage final : public FigureStage {
  public:
   std::string name() const override { return "figchain"; }
-  int version() const override { return 1; }
+  int version() const override { return 2; }
   std::string description() const override {
     return "force chains: the contact network of the stuck and of a moving pair, width by f_n";
   }
@@ -181,7 +181,7 @@ class FigChainStage final : public FigureStage {
         t.row({double(k), panels[k].force, double(ch.i), double(ch.j), ch.a.x, ch.a.y, ch.b.x,
                ch.b.y, ch.fn, ch.ft, ch.sliding ? 1.0 : 0.0, width_of(ch.fn)});
 
-    const double key_room = 58.0;
+    const double key_room = 66.0;
     const int np = static_cast<int>(panels.size());
     auto layout = [&](Canvas& c, bool draw) -> double {
       const double gap = 6.0, top = 13.0;
