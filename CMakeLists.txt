@@ -67,7 +67,7 @@ add_subdirectory(src/render)
 # The pipeline (stages, artifact store, runner) and the command line.
 add_subdirectory(pipeline)
 add_subdirectory(figures)
-add_subdirectory(src/cli)
+add_subdirectory(cli)
 
 enable_testing()
 add_subdirectory(tests)

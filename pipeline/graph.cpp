@@ -131,6 +131,12 @@ TaskGraph TaskGraph::build(const io::Config& config, const std::vector<std::stri
     return g;
   }
   for (const auto& name : targets) {
+    if (name == "figures" && !find_stage(name) && !config.experiments().count(name)) {
+      // Every stage that publishes files: the figures and the movie.
+      for (const Stage* s : all_stages())
+        if (s->has_exports()) g.add(*s, config);
+      continue;
+    }
     if (const Stage* s = find_stage(name)) {
       g.add(*s, config);
     } else if (auto it = config.experiments().find(name); it != config.experiments().end()) {
@@ -139,6 +145,7 @@ TaskGraph TaskGraph::build(const io::Config& config, const std::vector<std::stri
       std::string valid;
       for (const Stage* st : all_stages()) valid += (valid.empty() ? "" : ", ") + st->name();
       for (const auto& [n, e] : config.experiments()) valid += ", " + n;
+      valid += ", figures (every figure)";
       throw UnknownTarget("unknown target '" + name + "'; targets are: " + valid);
     }
   }

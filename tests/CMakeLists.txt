@@ -24,3 +24,8 @@ foreach(sub model io pipeline dem analysis render figures paper slurm)
     add_subdirectory(${sub})
   endif()
 endforeach()
+
+# The layering rules of docs/architecture.md, checked on the sources.
+add_test(NAME layering.includes
+  COMMAND ${CMAKE_COMMAND} -D ROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layering.cmake)
+set_tests_properties(layering.includes PROPERTIES LABELS unit)

@@ -19,7 +19,7 @@ set_tests_properties(paper.ci_profile PROPERTIES
 add_executable(granudrag_paper_tests
   test_figure_regression.cpp test_force_chains.cpp test_reruns.cpp
   ../render/lsan_suppressions.cpp)
-target_link_libraries(granudrag_paper_tests PRIVATE granudrag_render GTest::gtest_main)
+target_link_libraries(granudrag_paper_tests PRIVATE granudrag_figures granudrag_render GTest::gtest_main)
 target_compile_definitions(granudrag_paper_tests PRIVATE
   GRANUDRAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GRANUDRAG_BINARY_DIR="${PROJECT_BINARY_DIR}"

@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "../render/vector_raster.h"
+#include "figures/figures.h"
 #include "render/gl_context.h"
 #include "render/image.h"
 
@@ -51,9 +52,14 @@ const fs::path kOut = fs::path(GRANUDRAG_CI_PROFILE_DIR) / "out";
 const fs::path kReferenceRoot = fs::path(GRANUDRAG_SOURCE_DIR) / "figures" / "reference";
 const fs::path kFailureDir = fs::path(GRANUDRAG_BINARY_DIR) / "figure-regression";
 
-const char* const kFigures[] = {"fig1",     "fig2",   "fig3",     "fig4",  "fig5",    "fig6",
-                                "fig7",     "fig8",   "fig9",     "figA1", "figlift", "figvt",
-                                "figresid", "figfyd", "figchain", "movie"};
+// Every figure stage of the registry (figures/figures.cpp), so a new figure
+// is in the regression as soon as it is registered.
+std::vector<std::string> figure_names() {
+  std::vector<std::string> out;
+  for (const auto* s : granudrag::figures::figure_stages()) out.push_back(s->name());
+  return out;
+}
+const std::vector<std::string> kFigures = figure_names();
 
 bool updating() {
   const char* v = std::getenv("GRANUDRAG_UPDATE_REFERENCES");
@@ -149,7 +155,7 @@ std::string compare_csv(const fs::path& actual, const fs::path& expected) {
   return why.str();
 }
 
-class FigureRegression : public ::testing::TestWithParam<const char*> {};
+class FigureRegression : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(FigureRegression, DataThenPixelsMatchTheReference) {
   const std::string name = GetParam();
@@ -253,7 +259,7 @@ TEST_P(FigureRegression, DataThenPixelsMatchTheReference) {
 constexpr double kSvgUnmatchedTol = 0.005;
 constexpr double kPdfUnmatchedTol = 0.025;
 
-class VectorPages : public ::testing::TestWithParam<const char*> {};
+class VectorPages : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(VectorPages, PdfAndSvgDrawThePngsPage) {
   const std::string name = GetParam();
@@ -292,13 +298,13 @@ TEST_P(VectorPages, PdfAndSvgDrawThePngsPage) {
 }
 
 INSTANTIATE_TEST_SUITE_P(CiProfile, VectorPages, ::testing::ValuesIn(kFigures),
-                         [](const ::testing::TestParamInfo<const char*>& info) {
-                           return std::string(info.param);
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           return info.param;
                          });
 
 INSTANTIATE_TEST_SUITE_P(CiProfile, FigureRegression, ::testing::ValuesIn(kFigures),
-                         [](const ::testing::TestParamInfo<const char*>& info) {
-                           return std::string(info.param);
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           return info.param;
                          });
 
 }  // namespace
