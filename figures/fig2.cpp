@@ -19,6 +19,7 @@
 // The legend states F_Y and the mass convention.
 #include <cmath>
 
+#include "dem/params.h"
 #include "figures/figures.h"
 #include "figures/fv.h"
 
@@ -61,8 +62,8 @@ class Fig2Stage final : public FigureStage {
     law.size_ratio = ctx.real("scene.size_ratio");
     law.intruder_density = ctx.real("scene.intruder_density");
     law.mean_mass = ctx.string("fig2.eq4_mass") == "mean";
-    law.e_n = restitution(ctx.real("contact.k_n"), ctx.real("contact.eta_n"), 0.5);
-    law.e_t = restitution(ctx.real("contact.k_t"), ctx.real("contact.eta_t"), 0.5);
+    law.e_n = dem::restitution_coefficient(ctx.real("contact.k_n"), ctx.real("contact.eta_n"), 0.5);
+    law.e_t = dem::restitution_coefficient(ctx.real("contact.k_t"), ctx.real("contact.eta_t"), 0.5);
     const double c = law.coefficient();
 
     FigureOutput out;

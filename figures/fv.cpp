@@ -151,12 +151,6 @@ Table fv_table(const FvData& data) {
   return t;
 }
 
-double restitution(double k, double eta, double m_eff) {
-  const double w0sq = k / m_eff, gamma = eta / (2.0 * m_eff);
-  if (gamma * gamma >= w0sq) return 0.0;  // overdamped: no rebound
-  return std::exp(-M_PI * gamma / std::sqrt(w0sq - gamma * gamma));
-}
-
 double DragLaw::mass() const {
   return mean_mass ? 0.5 * (1.0 + size_ratio * size_ratio) : 1.0;
 }

@@ -78,8 +78,7 @@ struct DragLaw {
   double coefficient() const;
   double mass() const;  // the m used
 };
-// Restitution coefficient of a linear spring-dashpot pair of reduced mass m_eff.
-double restitution(double k, double eta, double m_eff);
+// (e_n, e_t of a contact: dem::restitution_coefficient, dem/params.h.)
 
 struct FvCurve {
   std::vector<double> F, V;
