@@ -101,8 +101,10 @@ dem::Scene scene_from(const StageContext& ctx, const io::ArtifactData& size) {
                   size.scalar_int("n_large"));
 }
 
-dem::DynamicsParams dynamics_from(const StageContext& ctx, const dem::Scene& scene) {
+dem::DynamicsParams dynamics_from(const StageContext& ctx, const dem::Scene& scene,
+                                  double drag_force) {
   dem::DynamicsParams p = dynamics_of(ctx, scene);
+  p.drag_force = drag_force;
   p.threads = ctx.threads();
   dem::check_time_step(p.dt, scene, p);  // refuses an unstable dt with the bound it breaks
   return p;

@@ -25,7 +25,10 @@ const std::vector<std::string>& dynamics_keys();
 std::vector<std::string> join_keys(std::initializer_list<std::vector<std::string>> lists);
 
 dem::Scene scene_from(const StageContext& ctx, const io::ArtifactData& size);
-dem::DynamicsParams dynamics_from(const StageContext& ctx, const dem::Scene& scene);
+// The dynamics of a stage's run, with F_drag on each intruder (k_n d; 0 for
+// a bed at rest).
+dem::DynamicsParams dynamics_from(const StageContext& ctx, const dem::Scene& scene,
+                                  double drag_force);
 
 // What the keys alone show wrong, before anything runs (Stage::preflight),
 // each as "file:line: key = value: why":

@@ -363,7 +363,7 @@ class ReportBuilder {
     scene.n_intruders = 0;
     scene.small_diameter = 1.0;
     scene.small_mass = 1.0;
-    dem::DynamicsParams p = dynamics_from(ctx, scene);
+    dem::DynamicsParams p = dynamics_from(ctx, scene, 0.0);
     p.bottom_friction = dem::BottomFriction::Off;
     const double v0 = 0.1, rc = 1.0;  // d/t0, contact distance d
     const int phases = 16;

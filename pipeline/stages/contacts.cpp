@@ -37,8 +37,7 @@ class ContactsStage final : public Stage {
   StageResult run(const StageContext& ctx) const override {
     const io::ArtifactData& drag = ctx.input("drag");
     dem::Scene scene = scene_from(ctx, ctx.input("size"));
-    dem::DynamicsParams dyn = dynamics_from(ctx, scene);
-    dyn.drag_force = drag.scalar("F_drag");
+    dem::DynamicsParams dyn = dynamics_from(ctx, scene, drag.scalar("F_drag"));
     dem::State st = get_state(drag, "final_state");
     st.forces_valid = false;  // evaluate the forces at this state, springs as stored
     const dem::Simulation sim(scene, dyn, st);

@@ -66,8 +66,7 @@ class DragStage final : public Stage {
 
   StageResult run(const StageContext& ctx) const override {
     dem::Scene scene = scene_from(ctx, ctx.input("size"));
-    dem::DynamicsParams dyn = dynamics_from(ctx, scene);
-    dyn.drag_force = ctx.real("drag.force");
+    dem::DynamicsParams dyn = dynamics_from(ctx, scene, ctx.real("drag.force"));
     const dem::State start = get_state(ctx.input("equilibrate"), "state");
     // The shorter run this one may continue (see the header).
     const io::ArtifactData* prev = ctx.extend_from();

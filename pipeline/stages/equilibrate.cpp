@@ -27,8 +27,7 @@ class EquilibrateStage final : public Stage {
 
   StageResult run(const StageContext& ctx) const override {
     dem::Scene scene = scene_from(ctx, ctx.input("size"));
-    dem::DynamicsParams dyn = dynamics_from(ctx, scene);
-    dyn.drag_force = 0.0;
+    dem::DynamicsParams dyn = dynamics_from(ctx, scene, 0.0);
     dem::State start = get_state(ctx.input("pack"), "state");
     dem::EquilibrateParams eq;
     eq.ke_threshold = ctx.real("equilibrate.ke_threshold");

@@ -33,8 +33,7 @@ class FramesStage final : public Stage {
   StageResult run(const StageContext& ctx) const override {
     const io::ArtifactData& drag = ctx.input("drag");
     dem::Scene scene = scene_from(ctx, ctx.input("size"));
-    dem::DynamicsParams dyn = dynamics_from(ctx, scene);
-    dyn.drag_force = drag.scalar("F_drag");
+    dem::DynamicsParams dyn = dynamics_from(ctx, scene, drag.scalar("F_drag"));
     dem::Simulation sim(scene, dyn, get_state(drag, "final_state"));
     const auto count = static_cast<std::size_t>(ctx.integer("frames.count"));
     const auto steps =

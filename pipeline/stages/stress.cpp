@@ -215,20 +215,18 @@ class StressStage final : public Stage {
     const auto frames = ctx.integer("stress.frames");
     const double tol = ctx.real("stress.drift_tolerance");
     const double settle_max = ctx.real("stress.settle_max_time");
-    dem::DynamicsParams dyn = dynamics_from(ctx, scene);
+    const double F_drag = ctx.input(seed_input(0)).scalar("F_drag");
+    const dem::DynamicsParams dyn = dynamics_from(ctx, scene, F_drag);
 
     std::vector<SeedOutput> seeds;  // static seeds only
     std::vector<SeedStatus> status;
     std::vector<std::string> stop_reasons;
-    double F_drag = 0.0;
     std::int64_t steps_per_frame = 0;
     for (std::int64_t s = 0; s < n_seeds; ++s) {
       const io::ArtifactData& drag = ctx.input(seed_input(s));
-      const double f = drag.scalar("F_drag");
-      if (s == 0) F_drag = f;
-      if (f != F_drag) throw std::logic_error("stress: seeds with different F_drag");
+      if (drag.scalar("F_drag") != F_drag)
+        throw std::logic_error("stress: seeds with different F_drag");
       stop_reasons.push_back(drag.attribute("stop_reason"));
-      dyn.drag_force = f;
       dem::Simulation sim(scene, dyn, get_state(drag, "final_state"));
       steps_per_frame =
           std::max<std::int64_t>(1, std::llround(ctx.real("stress.frame_interval") / sim.dt()));
