@@ -61,6 +61,7 @@
 #include "analysis/bipolar.h"
 #include "analysis/coarse_grain.h"
 #include "analysis/steady.h"
+#include "dem/collision.h"
 #include "dem/dem.h"
 #include "dem/rng.h"
 #include "pipeline/dem_bridge.h"
@@ -152,38 +153,17 @@ Trajectory run_bed(const dem::Scene& scene, const dem::State& start, double tc, 
   return t;
 }
 
-// Head-on small-small collision in the centre-of-mass frame at relative speed
-// v0 after a free flight `gap` (d): restitution from the relative normal
-// velocities when the disks separate (tests/dem/collision_util.h).
+// Head-on small-small collision at relative speed v0 after a free flight
+// `gap` (d), the engine's own driver (dem/collision.h).
 double restitution_of_collision(double dt, double gap, double v0, std::int64_t& steps_out) {
-  dem::Scene s;
-  s.lx = 40.0;
-  s.ly = 40.0;
-  s.n_small = 2;
-  s.n_large = 0;
-  s.walls = false;
-  s.n_intruders = 0;
-  const double rc = 1.0;  // sum of the radii, d
-  dem::State st =
-      dem::make_state(s, {{-0.5 * (rc + gap), 0.0, false}, {0.5 * (rc + gap), 0.0, false}});
-  st.vx[0] = 0.5 * v0;
-  st.vx[1] = -0.5 * v0;
   dem::DynamicsParams p;
   p.bottom_friction = dem::BottomFriction::Off;
   p.dt = dt;
-  dem::Simulation sim(s, p, st);
-  bool touched = false;
-  for (std::int64_t k = 1; k <= 200000; ++k) {
-    sim.run(1);
-    const dem::State now = sim.state();
-    const double dist = std::fabs(now.x[1] - now.x[0]);
-    if (dist < rc) touched = true;
-    if (touched && dist > rc) {
-      steps_out += k;
-      return -(now.vx[0] - now.vx[1]) / v0;
-    }
-  }
-  throw std::runtime_error("collision did not end");
+  const dem::CollisionSetup s = dem::small_small_head_on(gap, v0);
+  const dem::CollisionOutcome o = dem::run_collision(s.scene, p, s.state, 0, 1);
+  if (!o.ended) throw std::runtime_error("collision did not end");
+  steps_out += o.steps;
+  return o.e_n;
 }
 
 void study_timestep(const Options& o) {

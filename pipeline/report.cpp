@@ -31,6 +31,7 @@
 #include <tuple>
 
 #include "analysis/airy_stress.h"
+#include "dem/collision.h"
 #include "dem/dem.h"
 #include "pipeline/dem_bridge.h"
 #include "pipeline/stage.h"
@@ -354,53 +355,19 @@ class ReportBuilder {
     ReportContextStage stage;
     NullProgress progress;
     StageContext ctx(stage, config_, {}, progress, 1);
-    dem::Scene scene;
-    scene.lx = 40.0;
-    scene.ly = 40.0;
-    scene.n_small = 2;
-    scene.n_large = 0;
-    scene.walls = false;
-    scene.n_intruders = 0;
-    scene.small_diameter = 1.0;
-    scene.small_mass = 1.0;
-    dem::DynamicsParams p = dynamics_from(ctx, scene, 0.0);
+    dem::DynamicsParams p = dynamics_from(ctx, dem::small_small_head_on(0.0, 0.1).scene, 0.0);
     p.bottom_friction = dem::BottomFriction::Off;
-    const double v0 = 0.1, rc = 1.0;  // d/t0, contact distance d
     const int phases = 16;
-    double sum = 0, lo = INFINITY, hi = -INFINITY;
-    int done = 0;
-    for (int k = 0; k < phases; ++k) {
-      const double gap = (2.0 + (k + 0.5) / phases) * v0 * p.dt;
-      const double sep = rc + gap;
-      dem::State st = dem::make_state(scene, {{-0.5 * sep, 0.0, false}, {0.5 * sep, 0.0, false}});
-      st.vx[0] = 0.5 * v0;
-      st.vx[1] = -0.5 * v0;
-      dem::Simulation sim(scene, p, st);
-      bool touched = false;
-      for (int step = 0; step < 100000; ++step) {
-        sim.run(1);
-        const dem::State now = sim.state();
-        const double dist = std::fabs(now.x[1] - now.x[0]);
-        if (dist < rc) touched = true;
-        if (touched && dist > rc) {
-          const double e = -(now.vx[0] - now.vx[1]) / v0;
-          sum += e;
-          lo = std::min(lo, e);
-          hi = std::max(hi, e);
-          ++done;
-          break;
-        }
-      }
-    }
+    const dem::PhaseScanResult scan = dem::small_small_restitution_scan(p, 0.1, phases);
     r.cost.on_the_spot = true;
     r.cost.wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r.cost.threads = {1};
-    if (done != phases) {
+    if (scan.ended != phases) {
       r.verdict = "not resolved (a collision did not end)";
       return;
     }
-    const double mean = sum / phases;
+    const double mean = scan.mean, lo = scan.lo, hi = scan.hi;
     const double analytic = dem::restitution_coefficient(p.contact.kn, p.contact.eta_n, 0.5);
     r.ours_value = mean;
     r.ours_lo = lo;

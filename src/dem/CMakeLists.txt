@@ -6,7 +6,8 @@ add_library(granudrag_dem STATIC
   neighbor.cpp
   simulation.cpp
   pack.cpp
-  equilibrate.cpp)
+  equilibrate.cpp
+  collision.cpp)
 target_include_directories(granudrag_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(granudrag_dem PUBLIC OpenMP::OpenMP_CXX)
 if(GRANUDRAG_ARCH)

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dem/collision.h"
 #include "dem_test_util.h"
 
 namespace granudrag::dem::test::collision {
@@ -71,27 +72,12 @@ struct Outcome {
 };
 
 inline Outcome collide(const PairSetup& s, const DynamicsParams& p) {
-  const State& st = s.state;
-  const double nx0 = st.x[s.a] - st.x[s.b], ny0 = st.y[s.a] - st.y[s.b];
-  const double r0 = std::hypot(nx0, ny0);
-  const double nx = nx0 / r0, ny = ny0 / r0;
-  const double v_before = (st.vx[s.a] - st.vx[s.b]) * nx + (st.vy[s.a] - st.vy[s.b]) * ny;
-  Simulation sim(s.scene, p, st);
-  const double ke0 = sim.kinetic_energy();
-  const double rc = st.radius[s.a] + st.radius[s.b];
-  bool touched = test::distance(st, s.a, s.b) < rc;
-  for (int k = 0; k < 200000; ++k) {
-    sim.run(1);
-    const State now = sim.state();
-    const double dist = test::distance(now, s.a, s.b);
-    if (dist < rc) touched = true;
-    if (touched && dist > rc) {
-      const double v_after = (now.vx[s.a] - now.vx[s.b]) * nx + (now.vy[s.a] - now.vy[s.b]) * ny;
-      return {-v_after / v_before, sim.kinetic_energy() / ke0};
-    }
+  const CollisionOutcome o = run_collision(s.scene, p, s.state, s.a, s.b);
+  if (!o.ended) {
+    ADD_FAILURE() << "collision did not end";
+    return {0, 0};
   }
-  ADD_FAILURE() << "collision did not end";
-  return {0, 0};
+  return {o.e_n, o.energy_ratio};
 }
 
 inline DynamicsParams params_for(double dt) {
