@@ -64,6 +64,7 @@
 #include "dem/collision.h"
 #include "dem/dem.h"
 #include "dem/rng.h"
+#include "model/parameters.h"
 #include "pipeline/dem_bridge.h"
 
 namespace fs = std::filesystem;
@@ -600,27 +601,18 @@ Frame frame_of(const dem::Simulation& sim) {
   return f;
 }
 
-// The stress stage's grid: periodic width, y over the box and the kernel
-// support beyond the walls, spacing h (d).
-analysis::Grid2D stress_grid(double lx, double ly, double h, double rc) {
-  analysis::Grid2D g;
-  g.nx = std::max(1, static_cast<int>(std::lround(lx / h)));
-  g.hx = lx / g.nx;
-  g.x0 = -0.5 * lx + 0.5 * g.hx;
-  const int half_ny = static_cast<int>(std::ceil((0.5 * ly + rc) / h));
-  g.ny = 2 * half_ny + 1;
-  g.hy = h;
-  g.y0 = -half_ny * h;
-  return g;
+// The fit stage's comparison region (analysis::comparison_region) with the
+// schema's fit.region_half_size and fit.surface_band.
+double schema_real(const std::string& key) {
+  return std::get<double>(model::paper_schema().find(key)->default_value);
 }
-
-// The fit stage's L2 region: |x|, |y| <= 25 d, at least D/2 + 2 d from both
-// intruder centres (0, +-Delta/2).
-bool in_region(double x, double y, double Delta, double D) {
-  return std::fabs(x) <= 25.0 && std::fabs(y) <= 25.0 &&
-         std::hypot(x, y - 0.5 * Delta) >= 0.5 * D + 2.0 &&
-         std::hypot(x, y + 0.5 * Delta) >= 0.5 * D + 2.0;
+std::vector<int> region_mask(const analysis::Grid2D& g, double Delta, double D) {
+  return analysis::comparison_region(g, analysis::Bipolar(Delta, D),
+                                     schema_real("fit.region_half_size"),
+                                     schema_real("fit.surface_band"));
 }
+using analysis::relative_l2;
+using analysis::stress_grid;
 
 struct StressComponents {
   std::vector<double> xx, xy, yy;  // symmetric total stress per node, k_n
@@ -649,29 +641,6 @@ double bilinear(const analysis::Grid2D& g, const std::vector<double>& v, double 
   auto at = [&](int i, int j) { return v[static_cast<std::size_t>(j) * g.nx + i]; };
   return (1 - fu) * (1 - fw) * at(i0, j0) + fu * (1 - fw) * at(i1, j0) +
          (1 - fu) * fw * at(i0, j0 + 1) + fu * fw * at(i1, j0 + 1);
-}
-
-// Relative L2 difference of the three components over the region nodes of
-// the reference grid: sqrt(sum_c sum_k (a - b)^2 / sum_c sum_k b^2).
-double relative_l2(const std::vector<const std::vector<double>*>& a,
-                   const std::vector<const std::vector<double>*>& b,
-                   const std::vector<char>& mask) {
-  double num = 0, den = 0;
-  for (std::size_t c = 0; c < a.size(); ++c)
-    for (std::size_t k = 0; k < mask.size(); ++k)
-      if (mask[k]) {
-        num += ((*a[c])[k] - (*b[c])[k]) * ((*a[c])[k] - (*b[c])[k]);
-        den += (*b[c])[k] * (*b[c])[k];
-      }
-  return den > 0 ? std::sqrt(num / den) : std::nan("");
-}
-
-std::vector<char> region_mask(const analysis::Grid2D& g, double Delta, double D) {
-  std::vector<char> m(g.size(), 0);
-  for (int j = 0; j < g.ny; ++j)
-    for (int i = 0; i < g.nx; ++i)
-      m[static_cast<std::size_t>(j) * g.nx + i] = in_region(g.x(i), g.y(j), Delta, D);
-  return m;
 }
 
 // The stress artifact of the stress_fields experiment: the cached one with
@@ -791,7 +760,7 @@ void study_coarsegrain(const Options& o, const CacheReader& cache) {
     }
     std::printf("  (a) reference grid h = %.2f d (%zu nodes): %.2f s per frame\n", ref_h,
                 gref.size(), tref.seconds() / frames.size());
-    const std::vector<char> mask = region_mask(gref, Delta, D);
+    const std::vector<int> mask = region_mask(gref, Delta, D);
     PlotSeries s;
     std::vector<double> hv, ev;
     for (double h : hs) {
@@ -851,7 +820,7 @@ void study_coarsegrain(const Options& o, const CacheReader& cache) {
       return c;
     };
     const analysis::Grid2D g = stress_grid(lx, ly, default_h, 4.0 * cp.w);
-    const std::vector<char> mask = region_mask(g, Delta, D);
+    const std::vector<int> mask = region_mask(g, Delta, D);
     std::vector<StressComponents> ref;
     double wall_ref = 0;
     for (const Frame& f : frames) ref.push_back(field_at(6.0, f, wall_ref));
@@ -892,7 +861,7 @@ void study_coarsegrain(const Options& o, const CacheReader& cache) {
     dem::Simulation sim(s0.scene, s0.dyn, s0.state);
     const auto steps = static_cast<std::int64_t>(std::llround(frame_interval / sim.dt()));
     const analysis::Grid2D g = stress_grid(lx, ly, default_h, cp.cutoff * cp.w);
-    const std::vector<char> mask = region_mask(g, Delta, D);
+    const std::vector<int> mask = region_mask(g, Delta, D);
     std::vector<StressComponents> per_frame;
     std::vector<double> wall_cum;
     double wall = 0;
@@ -963,10 +932,18 @@ void study_coarsegrain(const Options& o, const CacheReader& cache) {
     const std::size_t ns = shape.at(0), ny = shape.at(1), nx = shape.at(2);
     const auto& gx = stress->f64("grid/x");
     const auto& gy = stress->f64("grid/y");
+    analysis::Grid2D sg;
+    sg.nx = static_cast<int>(nx);
+    sg.ny = static_cast<int>(ny);
+    sg.x0 = gx.front();
+    sg.y0 = gy.front();
+    sg.hx = nx > 1 ? gx[1] - gx[0] : 1.0;
+    sg.hy = ny > 1 ? gy[1] - gy[0] : 1.0;
+    const std::vector<int> in = region_mask(sg, Delta, D);
     double var = 0, norm = 0;
     for (std::size_t j = 0; j < ny; ++j)
       for (std::size_t i = 0; i < nx; ++i) {
-        if (!in_region(gx[i], gy[j], Delta, D)) continue;
+        if (!in[j * nx + i]) continue;
         for (int c = 0; c < 3; ++c) {
           double m = 0, v = 0;
           auto val = [&](std::size_t s) {
@@ -1097,12 +1074,8 @@ void study_airy(const Options& o, const CacheReader& cache) {
   };
   double wall8 = 0;
   const CartesianStressField f8 = reconstruct(kAiryOrder, wall8);
-  std::vector<char> mask(grid.size(), 0);
-  for (int j = 0; j < grid.ny; ++j)
-    for (int i = 0; i < grid.nx; ++i) {
-      const std::size_t k = static_cast<std::size_t>(j) * grid.nx + i;
-      mask[k] = in_region(grid.x(i), grid.y(j), Delta, D) && std::isfinite(f8.xx[k]);
-    }
+  std::vector<int> mask = region_mask(grid, Delta, D);
+  for (std::size_t k = 0; k < mask.size(); ++k) mask[k] = mask[k] && std::isfinite(f8.xx[k]);
   CsvTable tb(
       {"input_order", "rel_l2_vs_dem", "rel_l2_vs_order8", "wall_s", "wall_s_matrix_C", "default"});
   PlotSeries sb;

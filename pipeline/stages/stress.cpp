@@ -179,15 +179,8 @@ class StressStage final : public Stage {
     const bool to_contact_point = ctx.string("stress.intruder_bond") == "contact_point";
 
     // Grid covering the box and the kernel support beyond the walls.
-    const double h = ctx.real("stress.grid_spacing");
-    analysis::Grid2D grid;
-    grid.nx = std::max<int>(1, static_cast<int>(std::lround(lx / h)));
-    grid.hx = lx / grid.nx;
-    grid.x0 = -0.5 * lx + 0.5 * grid.hx;
-    const int half_ny = static_cast<int>(std::ceil((0.5 * ly + rc) / h));
-    grid.ny = 2 * half_ny + 1;
-    grid.hy = h;
-    grid.y0 = -half_ny * h;
+    const analysis::Grid2D grid =
+        analysis::stress_grid(lx, ly, ctx.real("stress.grid_spacing"), rc);
 
     // Surface nodes (uniform in vartheta) and the rings on the same rays.
     const auto K = static_cast<int>(ctx.integer("stress.surface_angles"));

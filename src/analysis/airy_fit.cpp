@@ -155,4 +155,17 @@ std::vector<int> comparison_region(const Grid2D& grid, const Bipolar& geo, doubl
   return region;
 }
 
+double relative_l2(const std::vector<const std::vector<double>*>& a,
+                   const std::vector<const std::vector<double>*>& b,
+                   const std::vector<int>& region) {
+  double num = 0, den = 0;
+  for (std::size_t c = 0; c < a.size(); ++c)
+    for (std::size_t k = 0; k < region.size(); ++k)
+      if (region[k]) {
+        num += ((*a[c])[k] - (*b[c])[k]) * ((*a[c])[k] - (*b[c])[k]);
+        den += (*b[c])[k] * (*b[c])[k];
+      }
+  return den > 0 ? std::sqrt(num / den) : std::nan("");
+}
+
 }  // namespace granudrag::analysis

@@ -135,4 +135,11 @@ enum class RegionSide { Both, Front, Rear };
 std::vector<int> comparison_region(const Grid2D& grid, const Bipolar& geo, double half_size,
                                    double surface_band, RegionSide side = RegionSide::Both);
 
+/// Relative L2 difference of fields a against b over the nodes of `region`
+/// (1 = in), summed over components: sqrt(sum_c sum_k (a - b)^2 / sum_c
+/// sum_k b^2); NaN when b is zero there.
+double relative_l2(const std::vector<const std::vector<double>*>& a,
+                   const std::vector<const std::vector<double>*>& b,
+                   const std::vector<int>& region);
+
 }  // namespace granudrag::analysis

@@ -4,6 +4,8 @@
 // Units: lengths in d.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 
 namespace granudrag::analysis {
@@ -17,5 +19,21 @@ struct Grid2D {
   double y(int j) const { return y0 + j * hy; }
   std::size_t size() const { return static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny); }
 };
+
+// The stress field's grid over a box lx wide (periodic in x) with walls at
+// y = +-ly/2: nodes at spacing ~h across the whole width (an integer count,
+// so the grid is periodic too), and over y out to the kernel's cut-off rc
+// beyond the walls, symmetric about y = 0 with a node on it; d.
+inline Grid2D stress_grid(double lx, double ly, double h, double rc) {
+  Grid2D g;
+  g.nx = std::max<int>(1, static_cast<int>(std::lround(lx / h)));
+  g.hx = lx / g.nx;
+  g.x0 = -0.5 * lx + 0.5 * g.hx;
+  const int half_ny = static_cast<int>(std::ceil((0.5 * ly + rc) / h));
+  g.ny = 2 * half_ny + 1;
+  g.hy = h;
+  g.y0 = -half_ny * h;
+  return g;
+}
 
 }  // namespace granudrag::analysis
