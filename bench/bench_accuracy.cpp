@@ -587,17 +587,7 @@ Frame frame_of(const dem::Simulation& sim) {
   f.px.resize(n);
   f.py = st.y;
   for (std::size_t i = 0; i < n; ++i) f.px[i] = wrap_x(st.x[i] - shift, st.lx);
-  for (const dem::ContactRecord& c : sim.contacts()) {
-    const auto i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
-    if (st.kind[i] == static_cast<std::int32_t>(dem::Kind::Intruder)) {
-      const double L = std::hypot(c.branch_x, c.branch_y);
-      const double nx = c.branch_x / L, ny = c.branch_y / L;
-      const double lj = st.radius[j] - 0.5 * c.overlap;
-      f.contacts.push_back({j, i, -lj * nx, -lj * ny, -c.fx, -c.fy});
-    } else {
-      f.contacts.push_back({i, j, c.branch_x, c.branch_y, c.fx, c.fy});
-    }
-  }
+  f.contacts = pipeline::coarse_grain_contacts(st, sim.contacts(), true);
   return f;
 }
 
@@ -671,29 +661,14 @@ struct DragSetup {
 DragSetup drag_setup(const io::ArtifactData& drag, const nlohmann::json& manifest) {
   DragSetup s;
   s.state = pipeline::get_state(drag, "final_state");
-  const auto& p = manifest["params"];
-  s.scene = dem::paper_scene();
-  s.scene.lx = s.state.lx;
-  s.scene.ly = s.state.ly;
-  s.scene.n_small = s.scene.n_large = 0;
+  const io::Config cfg = pipeline::config_of_manifest(manifest["params"], model::paper_schema());
+  std::int64_t n_small = 0, n_large = 0;
   for (std::size_t i = 0; i < s.state.size(); ++i)
     if (s.state.kind[i] == static_cast<std::int32_t>(dem::Kind::Mobile))
-      (s.state.species[i] == 0 ? s.scene.n_small : s.scene.n_large) += 1;
-  s.scene.large_diameter = p.value("scene.size_ratio", 1.4);
-  s.scene.intruder_diameter = p.value("scene.D", 10.0);
-  s.scene.intruder_spacing = p.value("scene.Delta", 20.0);
-  s.scene.n_intruders = static_cast<int>(s.state.count(dem::Kind::Intruder));
-  s.scene.intruder_density = p.value("scene.intruder_density", 1.0);
-  s.dyn.contact.kn = p.value("contact.k_n", 1.0);
-  s.dyn.contact.kt = p.value("contact.k_t", 1.0);
-  s.dyn.contact.eta_n = p.value("contact.eta_n", 1.0);
-  s.dyn.contact.eta_t = p.value("contact.eta_t", 1.0);
-  s.dyn.contact.mu = p.value("contact.mu", 0.2);
-  s.dyn.rotation = p.value("contact.rotation", true);
-  s.dyn.mu_bottom = p.value("bottom.mu_b", 0.2);
-  s.dyn.gravity = p.value("bottom.g", 1e-4);
-  s.dyn.drag_force = drag.scalar("F_drag");
-  s.dyn.dt = drag.scalar("dt");
+      (s.state.species[i] == 0 ? n_small : n_large) += 1;
+  s.scene = pipeline::scene_of_config(cfg, s.state.lx, s.state.ly, n_small, n_large);
+  s.dyn = pipeline::dynamics_of_config(cfg, s.scene, drag.scalar("F_drag"));
+  s.dyn.dt = drag.scalar("dt");  // as the run took it
   return s;
 }
 

@@ -110,6 +110,46 @@ dem::DynamicsParams dynamics_from(const StageContext& ctx, const dem::Scene& sce
   return p;
 }
 
+dem::Scene scene_of_config(const io::Config& c, double lx, double ly, std::int64_t n_small,
+                           std::int64_t n_large) {
+  return scene_of(c, lx, ly, n_small, n_large);
+}
+
+dem::DynamicsParams dynamics_of_config(const io::Config& c, const dem::Scene& scene,
+                                       double drag_force) {
+  dem::DynamicsParams p = dynamics_of(c, scene);
+  p.drag_force = drag_force;
+  dem::check_time_step(p.dt, scene, p);
+  return p;
+}
+
+io::Config config_of_manifest(const nlohmann::json& params, const io::Schema& schema) {
+  std::map<std::string, io::Value> values;
+  for (auto it = params.begin(); it != params.end(); ++it) {
+    const io::ParamSpec* spec = schema.find(it.key());
+    if (!spec) continue;  // a key of another version of the schema
+    const nlohmann::json& v = it.value();
+    switch (spec->type) {
+      case io::ValueType::Bool:
+        values[it.key()] = v.get<bool>();
+        break;
+      case io::ValueType::Int:
+        values[it.key()] = v.get<std::int64_t>();
+        break;
+      case io::ValueType::Real:
+        values[it.key()] = v.get<double>();
+        break;
+      case io::ValueType::String:
+        values[it.key()] = v.get<std::string>();
+        break;
+      case io::ValueType::RealList:
+        values[it.key()] = v.get<std::vector<double>>();
+        break;
+    }
+  }
+  return io::Config(schema).with(values, "manifest");
+}
+
 std::vector<std::string> preflight_size(const io::Config& c) {
   try {
     model::solve_system_size(size_input(c));

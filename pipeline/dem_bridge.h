@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,17 @@ dem::Scene scene_from(const StageContext& ctx, const io::ArtifactData& size);
 // a bed at rest).
 dem::DynamicsParams dynamics_from(const StageContext& ctx, const dem::Scene& scene,
                                   double drag_force);
+
+// The same from a Config, for code outside a stage (the benchmarks reading a
+// cached run): the box and disk counts as given; the time step as the
+// stages choose it.
+dem::Scene scene_of_config(const io::Config& c, double lx, double ly, std::int64_t n_small,
+                           std::int64_t n_large);
+dem::DynamicsParams dynamics_of_config(const io::Config& c, const dem::Scene& scene,
+                                       double drag_force);
+// The config an artifact was made with, from its manifest's "params" (every
+// key its stage reads; the rest at their defaults).
+io::Config config_of_manifest(const nlohmann::json& params, const io::Schema& schema);
 
 // What the keys alone show wrong, before anything runs (Stage::preflight),
 // each as "file:line: key = value: why":
