@@ -17,7 +17,7 @@ contact:
   eta_t: 1.0           # eta_t = eta_n
   mu: 0.20
   rotation: true       # disks rotate (inertia m r^2/2). Eq. (1) shows translation only, but
-                       # without rotation F_Y comes out twice the paper's (docs/yield-study.md)
+                       # without rotation F_Y comes out twice the paper's (docs/log/2026-12-13-yield-study.md)
 bottom:
   mu_b: 0.20
   g: 1.0e-4            # k_n d/m
@@ -65,7 +65,7 @@ run:
 # whenever the keys those read agree.
 # Fig. 2 forces (per intruder): from just above F_Y (~0.02 with rotating disks)
 # to 0.05; above ~0.06 nothing is steady in this box (bottom friction of the
-# whole bed, docs/yield-study.md), and 0.05 still relaxes until ~8000 t0.
+# whole bed, docs/log/2026-12-13-yield-study.md), and 0.05 still relaxes until ~8000 t0.
 experiments:
   fig2_delta:
     description: "Fig. 2: V* against F*_drag for several Delta at phi = 0.80"

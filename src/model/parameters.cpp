@@ -69,7 +69,7 @@ io::Schema build() {
   s.add(boolean("contact.rotation", true,
                 "integrate disk rotation (inertia m r^2/2, torques from the tangential force); "
                 "the paper's Eq. (1) shows none, but only rotating disks give its yield force "
-                "(docs/yield-study.md)"));
+                "(docs/log/2026-12-13-yield-study.md)"));
   // --- bottom friction (Eq. 1)
   s.add(real("bottom.mu_b", 0.2, "1", closed(0.0, 10.0), "bottom-plate Coulomb friction"));
   s.add(real("bottom.g", 1e-4, "k_n d/m", closed(0.0, 1.0), "gravitational acceleration"));
