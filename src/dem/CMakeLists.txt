@@ -5,6 +5,11 @@ add_library(granudrag_dem STATIC
   state.cpp
   neighbor.cpp
   simulation.cpp
+  simulation_lists.cpp
+  simulation_shares.cpp
+  simulation_pairs.cpp
+  simulation_kicks.cpp
+  simulation_intruders.cpp
   pack.cpp
   equilibrate.cpp
   collision.cpp)
