@@ -11,10 +11,8 @@
 //   static scene    the stress point of stress_fields (its seeds at rest)
 //   Airy fit, lift  the fit point of stress_fields (Figs. 6-9), and the lift
 //                   of the moving steady runs
-// Every comparison of two speeds uses the steady means and their standard
-// errors: an ordering "holds" at a force when the difference exceeds twice
-// its combined standard error, is "reversed" beyond minus twice, and is
-// "within errors" between; a stuck run counts as V = 0 exactly.
+// The speed orderings, number text, costs and writers: report_orderings.cpp,
+// report_text.cpp, report_cost.cpp, report_write.cpp (report_detail.h).
 #include "pipeline/report.h"
 
 #include <algorithm>
@@ -34,184 +32,14 @@
 #include "dem/collision.h"
 #include "dem/dem.h"
 #include "pipeline/dem_bridge.h"
+#include "pipeline/report_detail.h"
 #include "pipeline/stage.h"
 
 namespace granudrag::pipeline {
 
 namespace {
 
-// The paper's numbers (kubota-ishikawa-takada-two-intruders.tex).
-constexpr double kPaperLTruncated = 62.65;    // App. A: "L/d = 62.65..." (digits cut, not rounded)
-constexpr double kPaperLx = 62.0;             // App. A, d
-constexpr double kPaperLy = 94.96;            // App. A, d
-constexpr double kPaperRestitution = 4.3e-2;  // Sec. 2: e_n = e_t = 4.3e-2
-constexpr double kPaperYieldForce = 1.8e-2;   // Sec. 3.1: F_Y = 1.8e-2 k_n d at mu_b = 0.2
-constexpr double kPaperYieldRatio = 9.2e2;    // Fig. 4, Sec. 4: F_Y = 9.2e2 mu_b m g
-constexpr double kPaperYieldMuB = 0.2;        // the mu_b of the stated F_Y
-constexpr double kPaperYieldDelta = 15.0;     // d, Fig. 4 is at Delta = 15d
-constexpr int kPaperN = 4000;                 // App. A: all disks, wall disks included
-
-// A task of the report that needs no artifact of its own: lets the report
-// read the dynamics keys through StageContext (and so through dynamics_from,
-// the same code the DEM stages use).
-class ReportContextStage final : public Stage {
- public:
-  std::string name() const override { return "report"; }
-  int version() const override { return 1; }
-  std::string description() const override { return "the reproduction report (not a stage)"; }
-  std::vector<std::string> upstream() const override { return {}; }
-  std::vector<std::string> keys() const override { return dynamics_keys(); }
-  StageResult run(const StageContext&) const override {
-    throw std::logic_error("the report context stage does not run");
-  }
-};
-
-constexpr const char* kLiftNote =
-    "Lift: positive = attraction toward the other intruder. Stuck pair: `lift/direct` of the "
-    "stress_fields fit artifact (contact forces on each intruder averaged over the frames and "
-    "the static seeds; ± the standard error over seeds from `lift/direct_seed`), the setting "
-    "of the paper's Fig. 9; beside it `lift/surface`, the same force as the integral of the "
-    "surface stresses fed to the fit (the contact tractions through their order-8 series, "
-    "no error stored). Moving pair: the `lift` of every moving steady run of fig2_delta and "
-    "fig2_phi, each intruder counted when |lift| exceeds 2 of its standard errors.";
-
-class NullProgress final : public TaskProgress {
- public:
-  void update(double, double, const std::string&) override {}
-  void note(const std::string&) override {}
-};
-
-// ---- number text ------------------------------------------------------------
-
-std::string sig(double v, int digits = 3) {
-  if (std::isnan(v)) return "nan";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
-
-std::string signed_sig(double v, int digits = 2) {
-  if (std::isnan(v)) return "nan";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%+.*g", digits, v);
-  return buf;
-}
-
-std::string fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
-
-std::string plus_minus(double v, double e, int digits = 3) {
-  if (!(e > 0)) return sig(v, digits);
-  return sig(v, digits) + " ± " + sig(e, 2);
-}
-
-std::string percent(double relative) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%+.2g%%", 100.0 * relative);
-  return buf;
-}
-
-std::string join(const std::vector<std::string>& parts, const std::string& sep) {
-  std::string out;
-  for (const auto& p : parts) out += (out.empty() ? "" : sep) + p;
-  return out;
-}
-
-std::string force_list(const std::vector<double>& forces) {
-  std::vector<std::string> parts;
-  for (double f : forces) parts.push_back(sig(f, 4));
-  return join(parts, ", ");
-}
-
-// Agreement of an interval [lo, hi] of ours with the paper's value known to
-// within +-paper_tolerance (half a unit of its last printed digit): they
-// agree when the intervals meet; otherwise the verdict gives the relative
-// difference ours/paper - 1 of our central value (negative: smaller in
-// magnitude than the paper's, whatever the sign).
-std::string numeric_verdict(double ours, double lo, double hi, double paper,
-                            double paper_tolerance) {
-  if (std::isnan(ours)) return "not resolved";
-  if (std::isnan(lo) || std::isnan(hi)) lo = hi = ours;
-  if (hi >= paper - paper_tolerance && lo <= paper + paper_tolerance) return "agrees";
-  return "differs by " + percent((ours - paper) / paper);
-}
-
-// ---- speeds -------------------------------------------------------------------
-
-struct SteadyPoint {
-  const Task* task = nullptr;
-  int n_intruder = 2;
-  double delta = 0, phi = 0, force = 0;
-  double v = 0, v_error = 0;  // V as drawn: 0 +- 0 for a stuck run
-  bool stuck = false;
-  bool steady = false;  // the steady stage's quality: converged and stationary
-  std::string quality;  // that quality in words (steady, max_time, accelerating, ...)
-  double duration = 0;  // run length, t0
-  std::vector<double> lift, lift_error;
-};
-
-// (N_intruder, Delta, phi): one F-V series, as the figures group them.
-using SeriesKey = std::tuple<int, double, double>;
-using Series = std::map<double, SteadyPoint>;  // by force
-
-enum class Order { Holds, Reversed, Within };
-
-Order compare_speeds(const SteadyPoint& faster, const SteadyPoint& slower) {
-  const double diff = faster.v - slower.v;
-  const double err = std::hypot(faster.v_error, slower.v_error);
-  if (faster.stuck && slower.stuck) return Order::Within;
-  if (diff > 2.0 * err) return Order::Holds;
-  if (diff < -2.0 * err) return Order::Reversed;
-  return Order::Within;
-}
-
-// Forces classified by whether the ordering holds between every pair of
-// neighbouring series present at that force.
-struct OrderingResult {
-  std::vector<double> holds, reversed, within;
-  int forces() const { return static_cast<int>(holds.size() + reversed.size() + within.size()); }
-};
-
-// `ordered`: series in the order of expected decreasing speed.
-OrderingResult ordering(const std::vector<const Series*>& ordered) {
-  std::set<double> forces;
-  for (const Series* s : ordered)
-    for (const auto& [f, p] : *s) forces.insert(f);
-  OrderingResult r;
-  for (double f : forces) {
-    std::vector<const SteadyPoint*> present;
-    for (const Series* s : ordered)
-      if (auto it = s->find(f); it != s->end()) present.push_back(&it->second);
-    if (present.size() < 2) continue;
-    bool all_hold = true, any_reversed = false;
-    for (std::size_t i = 0; i + 1 < present.size(); ++i) {
-      const Order o = compare_speeds(*present[i], *present[i + 1]);
-      all_hold = all_hold && o == Order::Holds;
-      any_reversed = any_reversed || o == Order::Reversed;
-    }
-    (any_reversed ? r.reversed : all_hold ? r.holds : r.within).push_back(f);
-  }
-  return r;
-}
-
-std::string ordering_text(const OrderingResult& r) {
-  std::vector<std::string> parts;
-  if (!r.holds.empty()) parts.push_back("holds at F = " + force_list(r.holds));
-  if (!r.within.empty()) parts.push_back("within 2σ at F = " + force_list(r.within));
-  if (!r.reversed.empty()) parts.push_back("reversed at F = " + force_list(r.reversed));
-  return join(parts, "; ");
-}
-
-std::string ordering_verdict(const OrderingResult& r) {
-  if (!r.reversed.empty()) return "differs: reversed at F = " + force_list(r.reversed);
-  if (!r.holds.empty())
-    return "agrees (beyond 2σ at " + std::to_string(r.holds.size()) + " of " +
-           std::to_string(r.forces()) + " forces)";
-  return "not resolved (within 2σ at every force)";
-}
+using namespace report_detail;
 
 // ---- the builder ----------------------------------------------------------------
 
@@ -1206,133 +1034,7 @@ class ReportBuilder {
   std::map<std::string, std::optional<io::ArtifactData>> loaded_;
 };
 
-// ---- compute cost --------------------------------------------------------------
-
-class CostWalker {
- public:
-  explicit CostWalker(ArtifactStore& store) : store_(store) {}
-
-  void visit(const Task* t) {
-    if (!seen_.insert(t->stage->name() + "/" + t->key).second) return;
-    for (const auto& [name, up] : t->inputs) visit(up);
-    if (const auto* search = dynamic_cast<const SearchStage*>(t->stage)) {
-      for (const Task* probe : replay(*search, *t)) visit(probe);
-      return;  // its sidecar time already includes the probes it ran
-    }
-    if (auto prov = store_.provenance(t->stage->name(), t->key)) {
-      cost_.wall_seconds += prov->wall_seconds;
-      cost_.threads.insert(prov->threads);
-      ++cost_.tasks;
-    } else if (std::filesystem::exists(store_.path_for(t->stage->name(), t->key))) {
-      ++cost_.unrecorded;
-    }
-  }
-
-  const ComputeCost& cost() const { return cost_; }
-
- private:
-  // The probes of a search, found as the runner finds them: ask next_probe
-  // with the probes so far, as long as each asked-for probe is cached.
-  std::vector<const Task*> replay(const SearchStage& search, const Task& t) {
-    std::vector<const Task*> out;
-    const Stage* probe_stage = find_stage(search.probe_stage());
-    if (!probe_stage) return out;
-    std::map<std::string, const io::ArtifactData*> inputs;
-    for (const auto& [name, up] : t.inputs) {
-      const io::ArtifactData* d = load(up->stage->name(), up->key);
-      if (!d) return out;
-      inputs[name] = d;
-    }
-    NullProgress progress;
-    StageContext ctx(search, t.config, inputs, progress, 1);
-    ctx.set_input_names(t.input_order);
-    std::vector<Probe> probes;
-    while (auto next = search.next_probe(ctx)) {
-      const Task& probe = probe_graph_.add(*probe_stage, t.config.with(*next, t.label + " probe"));
-      const io::ArtifactData* d = load(probe_stage->name(), probe.key);
-      if (!d) break;
-      out.push_back(&probe);
-      probes.push_back(Probe{*next, probe.key, d});
-      ctx.set_probes(probes);
-    }
-    return out;
-  }
-
-  const io::ArtifactData* load(const std::string& stage, const std::string& key) {
-    auto [it, fresh] = data_.try_emplace(stage + "/" + key);
-    if (fresh) it->second = store_.load(stage, key);
-    return it->second ? &*it->second : nullptr;
-  }
-
-  ArtifactStore& store_;
-  TaskGraph probe_graph_;
-  std::set<std::string> seen_;
-  std::map<std::string, std::optional<io::ArtifactData>> data_;
-  ComputeCost cost_;
-};
-
-// ---- output ----------------------------------------------------------------------
-
-std::string markdown_cell(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '|')
-      out += "\\|";
-    else if (c == '\n')
-      out += ' ';
-    else
-      out += c;
-  }
-  return out;
-}
-
-std::string threads_text(const std::set<int>& threads) {
-  std::vector<std::string> parts;
-  for (int t : threads) parts.push_back(std::to_string(t));
-  return join(parts, ", ");
-}
-
-std::string cost_text(const ReportRow& r) {
-  const ComputeCost& c = r.cost;
-  if (c.on_the_spot) return "on the spot (under 1 s)";
-  if (c.tasks == 0 && c.unrecorded == 0) return "—";
-  const double s = c.wall_seconds;
-  std::string out = s >= 120.0 ? fixed(s / 60.0, 1) + " min" : sig(s, 3) + " s";
-  out += ", " + std::to_string(c.tasks) + (c.tasks == 1 ? " task" : " tasks");
-  if (!c.threads.empty())
-    out += ", " + threads_text(c.threads) +
-           (c.threads.size() == 1 && *c.threads.begin() == 1 ? " thread" : " threads");
-  if (c.unrecorded > 0) out += " (+" + std::to_string(c.unrecorded) + " without a sidecar)";
-  return out;
-}
-
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
-std::string csv_number(double v) {
-  if (std::isnan(v)) return "";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  // Shortest text that parses back to the same double.
-  for (int digits = 1; digits <= 17; ++digits) {
-    char trial[64];
-    std::snprintf(trial, sizeof trial, "%.*g", digits, v);
-    if (std::strtod(trial, nullptr) == v) return trial;
-  }
-  return buf;
-}
-
 }  // namespace
-
-ComputeCost compute_cost(const std::vector<const Task*>& roots, ArtifactStore& store) {
-  CostWalker walker(store);
-  for (const Task* t : roots) walker.visit(t);
-  return walker.cost();
-}
 
 std::string profile_of(const std::string& config_path) {
   const std::string file = std::filesystem::path(config_path).filename().string();
@@ -1344,48 +1046,6 @@ std::string profile_of(const std::string& config_path) {
 
 Report make_report(const io::Config& config, const std::string& config_path, ArtifactStore& store) {
   return ReportBuilder(config, config_path, store).build();
-}
-
-std::string report_markdown(const Report& report) {
-  std::ostringstream out;
-  out << "**" << (report.profile.empty() ? "Config" : "Profile " + report.profile) << "** ("
-      << report.config_path << "): read from the cached artifacts by `granudrag report`";
-  if (!report.profile.empty()) out << " (`make report PROFILE=" << report.profile << "`)";
-  out << "; generated, not typed: regenerate rather than edit.\n\n";
-  out << "| quantity | paper | ours | verdict | compute |\n";
-  out << "|---|---|---|---|---|\n";
-  for (const auto& r : report.rows) {
-    std::string q = r.quantity;
-    if (r.note > 0) q += " [" + std::to_string(r.note) + "]";
-    out << "| " << markdown_cell(q) << " | " << markdown_cell(r.paper) << " | "
-        << markdown_cell(r.ours) << " | " << markdown_cell(r.verdict) << " | "
-        << markdown_cell(cost_text(r)) << " |\n";
-  }
-  out << "\n";
-  for (std::size_t i = 0; i < report.notes.size(); ++i)
-    out << "[" << i + 1 << "] " << report.notes[i] << "\n\n";
-  out << "Compute: the sum of `wall_seconds` in the provenance sidecars over the row's tasks "
-         "and every task upstream of them, each once, with the thread counts recorded there "
-         "(a yield search counts its probes, replayed from the cache, instead of its own "
-         "time, which includes theirs).\n";
-  return out.str();
-}
-
-std::string report_csv(const Report& report) {
-  std::ostringstream out;
-  out << "id,quantity,paper,paper_value,ours,ours_value,ours_lo,ours_hi,verdict,wall_s,threads,"
-         "tasks,computed_on_the_spot\n";
-  for (const auto& r : report.rows) {
-    const bool costed = r.cost.on_the_spot || r.cost.tasks > 0;
-    std::vector<std::string> threads;
-    for (int t : r.cost.threads) threads.push_back(std::to_string(t));
-    out << csv_field(r.id) << "," << csv_field(r.quantity) << "," << csv_field(r.paper) << ","
-        << csv_number(r.paper_value) << "," << csv_field(r.ours) << "," << csv_number(r.ours_value)
-        << "," << csv_number(r.ours_lo) << "," << csv_number(r.ours_hi) << ","
-        << csv_field(r.verdict) << "," << (costed ? csv_number(r.cost.wall_seconds) : "") << ","
-        << join(threads, ";") << "," << r.cost.tasks << "," << (r.cost.on_the_spot ? 1 : 0) << "\n";
-  }
-  return out.str();
 }
 
 }  // namespace granudrag::pipeline
