@@ -2,7 +2,8 @@
 add_executable(bench_dem bench_dem.cpp)
 target_link_libraries(bench_dem PRIVATE granudrag_dem Threads::Threads)
 # Error against run time for each numerical knob (docs/accuracy.md).
-add_executable(bench_accuracy bench_accuracy.cpp)
+add_executable(bench_accuracy bench_accuracy.cpp accuracy_timestep.cpp accuracy_runlength.cpp
+  accuracy_coarsegrain.cpp accuracy_airy.cpp accuracy_yield.cpp)
 target_link_libraries(bench_accuracy PRIVATE granudrag_pipeline granudrag_render)
 # granudrag against LAMMPS on the paper scene (docs/performance.md).
 add_executable(bench_lammps bench_lammps.cpp)
