@@ -144,9 +144,10 @@ class DragStage final : public Stage {
       if (decision.verdict == analysis::StopVerdict::Stuck) break;
       if (decision.verdict == analysis::StopVerdict::Converged && samples >= min_samples) break;
     }
-    const char* stop_reason = decision.verdict == analysis::StopVerdict::Converged ? "converged"
-                              : decision.verdict == analysis::StopVerdict::Stuck   ? "stuck"
-                                                                                   : "max_time";
+    const char* stop_reason = analysis::to_string(
+        decision.verdict == analysis::StopVerdict::Converged ? analysis::RunEnd::Converged
+        : decision.verdict == analysis::StopVerdict::Stuck   ? analysis::RunEnd::Stuck
+                                                             : analysis::RunEnd::MaxTime);
 
     StageResult out;
     out.extended = prev != nullptr;

@@ -75,39 +75,14 @@ class SteadyStage final : public Stage {
     cls.stuck_displacement = ctx.real("steady.stuck_displacement");
     std::span<const double> window(lead.data() + start, n - start);
     analysis::Classification c = analysis::classify_drag(window, sample_dt, cls);
-    std::string state = analysis::to_string(c.state);
-    std::string reason = analysis::to_string(c.reason);
     const std::string stop_reason =
         drag.has_attribute("stop_reason") ? drag.attribute("stop_reason") : "";
-    if (stop_reason == "stuck") {
-      state = analysis::to_string(analysis::DragState::Stuck);
-      reason = "stop rule: moved less than stuck_displacement over stuck_window";
-    }
-
-    // A pair whose speed is still rising has a velocity series dominated by
-    // the trend, so the autocorrelation window does not converge; the
-    // classifier calls that run moving and accelerating (analysis/steady.h).
-    const double z_crit = 1.96;
-    if (state == "moving" && c.reason == analysis::StateReason::Accelerating &&
-        !c.velocity.reliable)
-      reason = "accelerating (V still rising: its error is not reliable)";
-    // Is V a steady speed? Checked in this order so the first failing
-    // condition names the flag.
-    std::string quality;
-    if (state == "stuck")
-      quality = "stuck";
-    else if (est.stationarity.z >= z_crit || c.reason == analysis::StateReason::Decelerating)
-      quality = "decelerating";
-    else if (est.stationarity.z <= -z_crit || c.reason == analysis::StateReason::Accelerating)
-      quality = "accelerating";
-    else if (c.reason == analysis::StateReason::VelocityNotResolved)
-      quality = "unresolved";
-    else if (stop_reason == "max_time")
-      quality = "max_time";
-    else
-      quality = "steady";
-    const bool z_passes = std::abs(est.stationarity.z) < z_crit;
-    const bool steady = quality == "steady" && z_passes;
+    const analysis::SteadyVerdict verdict =
+        analysis::steady_verdict(c, est, analysis::run_end_from_string(stop_reason));
+    const std::string& state = verdict.state;
+    const std::string& reason = verdict.reason;
+    const std::string& quality = verdict.quality;
+    const bool steady = verdict.steady;
 
     // V over the last quarter of the production part.
     const std::size_t tail0 = start + (n - 1 - start) * 3 / 4;

@@ -85,8 +85,10 @@ SteadyEstimate estimate_steady(std::span<const double> x, const SteadyOptions& o
   out.truncation = detect_transient(x, options.truncation);
   out.truncation.transient_start = out.truncation.start;
   out.stationarity = geweke(x.subspan(out.truncation.start), options.stationarity);
-  const auto step = static_cast<std::size_t>(options.stationarity_step * static_cast<double>(x.size()));
-  const auto last = static_cast<std::size_t>(options.truncation.max_fraction * static_cast<double>(x.size()));
+  const auto step =
+      static_cast<std::size_t>(options.stationarity_step * static_cast<double>(x.size()));
+  const auto last =
+      static_cast<std::size_t>(options.truncation.max_fraction * static_cast<double>(x.size()));
   while (!out.stationarity.pass && step > 0 && out.truncation.start + step <= last) {
     out.truncation.start += step;
     ++out.truncation.stationarity_steps;
@@ -135,6 +137,57 @@ const char* to_string(StateReason reason) {
       return "non-stationary, accelerating";
   }
   return "unknown";
+}
+
+const char* to_string(RunEnd end) {
+  switch (end) {
+    case RunEnd::Converged:
+      return "converged";
+    case RunEnd::Stuck:
+      return "stuck";
+    case RunEnd::MaxTime:
+      return "max_time";
+    case RunEnd::Unknown:
+      return "";
+  }
+  return "";
+}
+
+RunEnd run_end_from_string(const std::string& s) {
+  if (s == "converged") return RunEnd::Converged;
+  if (s == "stuck") return RunEnd::Stuck;
+  if (s == "max_time") return RunEnd::MaxTime;
+  return RunEnd::Unknown;
+}
+
+SteadyVerdict steady_verdict(const Classification& c, const SteadyEstimate& est, RunEnd end) {
+  SteadyVerdict v;
+  v.state = to_string(c.state);
+  v.reason = to_string(c.reason);
+  if (end == RunEnd::Stuck) {
+    v.state = to_string(DragState::Stuck);
+    v.reason = "stop rule: moved less than stuck_displacement over stuck_window";
+  }
+  // A pair whose speed is still rising has a velocity series dominated by
+  // the trend, so the autocorrelation window does not converge; the
+  // classifier calls that run moving and accelerating.
+  const double z_crit = 1.96;
+  if (v.state == "moving" && c.reason == StateReason::Accelerating && !c.velocity.reliable)
+    v.reason = "accelerating (V still rising: its error is not reliable)";
+  if (v.state == "stuck")
+    v.quality = "stuck";
+  else if (est.stationarity.z >= z_crit || c.reason == StateReason::Decelerating)
+    v.quality = "decelerating";
+  else if (est.stationarity.z <= -z_crit || c.reason == StateReason::Accelerating)
+    v.quality = "accelerating";
+  else if (c.reason == StateReason::VelocityNotResolved)
+    v.quality = "unresolved";
+  else if (end == RunEnd::MaxTime)
+    v.quality = "max_time";
+  else
+    v.quality = "steady";
+  v.steady = v.quality == "steady" && std::abs(est.stationarity.z) < z_crit;
+  return v;
 }
 
 const char* to_string(StopVerdict verdict) {

@@ -13,6 +13,7 @@
 
 #include <cstddef>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "analysis/timeseries.h"
@@ -37,7 +38,7 @@ struct TruncationOptions {
 struct Truncation {
   std::size_t start = 0;  // first sample of the production part
   TruncationMethod method = TruncationMethod::MSER5;
-  double criterion = 0.0;  // MSER statistic at the optimum, or max N_eff
+  double criterion = 0.0;           // MSER statistic at the optimum, or max N_eff
   std::size_t transient_start = 0;  // the method's own cut, before the stationarity steps
   int stationarity_steps = 0;       // steps of SteadyOptions::stationarity_step taken
 };
@@ -158,6 +159,23 @@ struct StopDecision {
 // MSER-5 truncation at least min_production_samples remain, V > 0, the
 // estimate is reliable, se(V)/V <= target and (if required) Geweke passes.
 StopDecision check_stop(std::span<const double> x, double dt, const StopOptions& options = {});
+
+// How a drag run ended: its stop rule's verdict, or its maximum time.
+enum class RunEnd { Converged, Stuck, MaxTime, Unknown };
+const char* to_string(RunEnd end);  // "converged", "stuck", "max_time", ""
+RunEnd run_end_from_string(const std::string& s);
+
+// The steady stage's verdict on one run, in one place: the state (the
+// classifier's, or stuck when the run's own stop rule found it at rest),
+// why, and whether V is a steady speed. quality is the first condition that
+// fails, in this order: stuck; decelerating (Geweke z >= 1.96 or the
+// classifier's trend); accelerating (z <= -1.96 or the trend); unresolved;
+// max_time; else steady. steady: quality is steady and |z| < 1.96.
+struct SteadyVerdict {
+  std::string state, reason, quality;
+  bool steady = false;
+};
+SteadyVerdict steady_verdict(const Classification& c, const SteadyEstimate& estimate, RunEnd end);
 
 // ------------------------------------------------------- error against run length
 
