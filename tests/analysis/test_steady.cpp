@@ -394,3 +394,35 @@ TEST(StopRule, ARampNeverCountsAsSteady) {
     }
   }
 }
+
+// The steady verdict: the first failing condition names the quality, a run
+// its own stop rule found at rest is stuck whatever the classifier says, and
+// only a quality of steady with |z| < 1.96 is a steady speed.
+TEST(SteadyVerdict, TheFirstFailingConditionNamesTheQuality) {
+  ga::Classification moving;
+  moving.state = ga::DragState::Moving;
+  moving.reason = ga::StateReason::SteadyVelocity;
+  moving.velocity.reliable = true;
+  ga::SteadyEstimate est;
+  est.stationarity.z = 0.5;
+  auto q = [&](const ga::Classification& c, double z, ga::RunEnd end) {
+    est.stationarity.z = z;
+    return ga::steady_verdict(c, est, end);
+  };
+  EXPECT_EQ(q(moving, 0.5, ga::RunEnd::Converged).quality, "steady");
+  EXPECT_TRUE(q(moving, 0.5, ga::RunEnd::Converged).steady);
+  EXPECT_EQ(q(moving, 0.5, ga::RunEnd::MaxTime).quality, "max_time");
+  EXPECT_FALSE(q(moving, 0.5, ga::RunEnd::MaxTime).steady);
+  EXPECT_EQ(q(moving, 2.0, ga::RunEnd::Converged).quality, "decelerating");
+  EXPECT_EQ(q(moving, -2.0, ga::RunEnd::MaxTime).quality, "accelerating");  // before max_time
+  const ga::SteadyVerdict at_rest = q(moving, 0.5, ga::RunEnd::Stuck);
+  EXPECT_EQ(at_rest.state, "stuck");
+  EXPECT_EQ(at_rest.quality, "stuck");
+  EXPECT_FALSE(at_rest.steady);
+  ga::Classification creeping = moving;
+  creeping.state = ga::DragState::Creeping;
+  creeping.reason = ga::StateReason::VelocityNotResolved;
+  EXPECT_EQ(q(creeping, 0.5, ga::RunEnd::MaxTime).quality, "unresolved");
+  EXPECT_EQ(ga::run_end_from_string(ga::to_string(ga::RunEnd::MaxTime)), ga::RunEnd::MaxTime);
+  EXPECT_EQ(ga::run_end_from_string("nonsense"), ga::RunEnd::Unknown);
+}
