@@ -91,7 +91,7 @@ Simulation::Impl::Impl(const Scene& s, const DynamicsParams& prm, const State& s
   mu_g = p.mu_bottom * p.gravity;
   law = LinearSpringDashpot::from(p.contact);
   threads = std::max(1, p.threads);
-  drag = p.drag_force;
+  drag_force = p.drag_force;
   if (!(p.neighbor_skin > 0) || !(p.intruder_skin > 0))
     throw std::invalid_argument("dem: neighbor_skin and intruder_skin must be positive (d)");
   p.contact_skin = resolve_contact_skin(p);
@@ -483,10 +483,10 @@ void Simulation::run_sampled(std::int64_t steps, std::int64_t every,
 
 void Simulation::set_drag_force(double f) {
   if (!std::isfinite(f)) throw std::invalid_argument("dem: drag force must be finite");
-  impl_->drag = f;
+  impl_->drag_force = f;
 }
 double Simulation::drag_force() const {
-  return impl_->drag;
+  return impl_->drag_force;
 }
 
 void Simulation::set_external_force(std::int64_t id, double fx, double fy) {

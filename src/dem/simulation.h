@@ -99,7 +99,7 @@ class Simulation {
                    const std::function<void(Simulation&)>& on_sample,
                    const Progress& progress = {});
 
-  void set_drag_force(double f_drag);  // per intruder, k_n d
+  void set_drag_force(double drag_force);  // F_drag per intruder, k_n d
   double drag_force() const;
   // Constant external force on one mobile disk (tests, body forces), k_n d.
   void set_external_force(std::int64_t id, double fx, double fy);

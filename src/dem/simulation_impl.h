@@ -558,7 +558,7 @@ struct Simulation::Impl {
   std::vector<std::int64_t> iimage;
   std::vector<double> ifx_sum, ify_sum;
   std::int64_t isum_steps = 0;
-  double drag = 0;
+  double drag_force = 0;  // F_drag on each intruder, k_n d
 
   // Neighbour data: the candidate list (skin neighbor_skin, from the grid)
   // and the contact list drawn from it (skin contact_skin), in the two

@@ -36,12 +36,12 @@ double Simulation::Impl::intruder_acceleration(int k) const {
   if (p.intruder_motion == IntruderMotion::RigidGroup) {
     double f = 0.0, m = 0.0;
     for (int q = 0; q < ni; ++q) {
-      f += ifx[q] + drag;
+      f += ifx[q] + drag_force;
       m += imass[q];
     }
     return f / m;
   }
-  return (ifx[k] + drag) / imass[k];
+  return (ifx[k] + drag_force) / imass[k];
 }
 
 void Simulation::Impl::intruder_kick_drift(double& idisp) {
