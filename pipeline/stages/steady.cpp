@@ -48,8 +48,11 @@ class SteadyStage final : public Stage {
     return "steady speed V with error, state (stuck/creeping/moving), lift";
   }
   std::vector<std::string> upstream() const override { return {"drag"}; }
+  // steady.stuck_window is the drag run's (its stop rule reads it, so it is
+  // in the drag key upstream); this stage reads only the displacement
+  // threshold of its own classifier.
   std::vector<std::string> keys() const override {
-    return {"steady.truncation", "steady.stuck_displacement", "steady.stuck_window"};
+    return {"steady.truncation", "steady.stuck_displacement"};
   }
 
   StageResult run(const StageContext& ctx) const override {
