@@ -43,7 +43,9 @@ namespace {
 class SteadyStage final : public Stage {
  public:
   std::string name() const override { return "steady"; }
-  int version() const override { return 4; }
+  // 5: steady.stuck_window left the keys; the version enters the yield
+  // searches' keys (their probes are steady tasks), so they are redone too.
+  int version() const override { return 5; }
   std::string description() const override {
     return "steady speed V with error, state (stuck/creeping/moving), lift";
   }
