@@ -25,10 +25,6 @@ namespace {
 
 using namespace render;
 
-double wrap(double x, double lx) {
-  return x - lx * std::floor(x / lx + 0.5);
-}
-
 class Fig3Stage final : public FigureStage {
  public:
   std::string name() const override { return "fig3"; }
@@ -73,27 +69,20 @@ class Fig3Stage final : public FigureStage {
     const std::size_t n = d.dataset("snapshots/x").shape.at(1);
     if (kind.size() != n) throw std::runtime_error("fig3: snapshot and state sizes differ");
     // Centre on the intruders' mean x at the first snapshot (circular mean).
-    double cs = 0.0, sn = 0.0;
-    for (std::size_t i = 0; i < n; ++i)
-      if (kind[i] == 2) {
-        const double a = 2.0 * M_PI * sx[i] / p.lx;
-        cs += std::cos(a);
-        sn += std::sin(a);
-      }
-    p.x_shift = (cs != 0.0 || sn != 0.0) ? std::atan2(sn, cs) * p.lx / (2.0 * M_PI) : 0.0;
+    p.x_shift = intruder_mean_x(sx, kind, p.lx);
     for (std::size_t i = 0; i < n; ++i) {
-      const double x0 = wrap(sx[i] - p.x_shift, p.lx), y0 = sy[i];
+      const double x0 = wrap_periodic(sx[i] - p.x_shift, p.lx), y0 = sy[i];
       if (kind[i] == 2) {
         p.intruders.push_back({x0, y0});
         p.intruder_r.push_back(radius[i]);
-        p.U_x += wrap(sx[n + i] - sx[i], p.lx);
+        p.U_x += wrap_periodic(sx[n + i] - sx[i], p.lx);
         p.U_y += sy[n + i] - sy[i];
         continue;
       }
       if (kind[i] != 0) continue;
       p.x0.push_back(x0);
       p.y0.push_back(y0);
-      p.ux.push_back(wrap(sx[n + i] - sx[i], p.lx));
+      p.ux.push_back(wrap_periodic(sx[n + i] - sx[i], p.lx));
       p.uy.push_back(sy[n + i] - sy[i]);
     }
     if (!p.intruders.empty()) {

@@ -34,10 +34,6 @@ const Color kDisk = Color::hex(0xe3e3e3);
 const Color kChain = Color::hex(0x1a1a1a);
 const Color kIntruderChain = Color::hex(0xd55e00);
 
-double wrap(double x, double lx) {
-  return x - lx * std::floor(x / lx + 0.5);
-}
-
 class FigChainStage final : public FigureStage {
  public:
   std::string name() const override { return "figchain"; }
@@ -85,18 +81,16 @@ class FigChainStage final : public FigureStage {
     const auto& r = d.f64("particles/radius");
     const auto& kind = d.i64("particles/kind");
     // Centre on the intruders (circular mean of x).
-    double cs = 0.0, sn = 0.0, y_lo = INFINITY, y_hi = -INFINITY;
+    double y_lo = INFINITY, y_hi = -INFINITY;
     for (std::size_t i = 0; i < x.size(); ++i)
       if (kind[i] == 2) {
-        cs += std::cos(2.0 * M_PI * x[i] / p.lx);
-        sn += std::sin(2.0 * M_PI * x[i] / p.lx);
         y_lo = std::min(y_lo, y[i]);
         y_hi = std::max(y_hi, y[i]);
       }
-    const double shift = std::atan2(sn, cs) * p.lx / (2.0 * M_PI);
+    const double shift = intruder_mean_x(x, kind, p.lx);
     if (y_hi > y_lo) p.delta = y_hi - y_lo;
     std::vector<double> px(x.size());
-    for (std::size_t i = 0; i < x.size(); ++i) px[i] = wrap(x[i] - shift, p.lx);
+    for (std::size_t i = 0; i < x.size(); ++i) px[i] = wrap_periodic(x[i] - shift, p.lx);
     for (std::size_t i = 0; i < x.size(); ++i) {
       if (kind[i] == 2) {
         p.intruders.push_back(

@@ -275,6 +275,22 @@ FigureFiles figure_files(const render::Canvas& canvas) {
   return f;
 }
 
+double wrap_periodic(double x, double lx) {
+  return x - lx * std::floor(x / lx + 0.5);
+}
+
+double intruder_mean_x(const std::vector<double>& x, const std::vector<std::int64_t>& kind,
+                       double lx) {
+  double cs = 0.0, sn = 0.0;
+  for (std::size_t i = 0; i < kind.size(); ++i)
+    if (kind[i] == 2) {
+      const double a = 2.0 * M_PI * x[i] / lx;
+      cs += std::cos(a);
+      sn += std::sin(a);
+    }
+  return (cs != 0.0 || sn != 0.0) ? std::atan2(sn, cs) * lx / (2.0 * M_PI) : 0.0;
+}
+
 std::pair<double, double> padded_range(const std::vector<double>& v, double pad) {
   double lo = INFINITY, hi = -INFINITY;
   for (double x : v)

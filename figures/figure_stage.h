@@ -176,6 +176,14 @@ FigureFiles figure_files(const render::Canvas& canvas);
 // sides; {0, 1} when there are none.
 std::pair<double, double> padded_range(const std::vector<double>& v, double pad);
 
+// x wrapped into the periodic box of width lx, [-lx/2, lx/2) (d).
+double wrap_periodic(double x, double lx);
+// The intruders' (kind 2) mean x in a periodic box of width lx: the circular
+// mean, so a pair split by the edge is not centred on the far side; 0
+// without intruders. x may be longer than kind (a snapshot row first).
+double intruder_mean_x(const std::vector<double>& x, const std::vector<std::int64_t>& kind,
+                       double lx);
+
 // Steady state code of a `steady` artifact: 0 stuck, 1 creeping, 2 moving.
 int state_code(const io::ArtifactData& steady);
 

@@ -39,10 +39,6 @@ using namespace render;
 const Color kWall = Color::hex(0x525252);
 const Color kIntruder = Color::hex(0xe6550d);
 
-double wrap(double x, double lx) {
-  return x - lx * std::floor(x / lx + 0.5);
-}
-
 class MovieStage final : public FigureStage {
  public:
   std::string name() const override { return "movie"; }
@@ -93,7 +89,7 @@ class MovieStage final : public FigureStage {
     m.speed.assign(m.frames * m.n, 0.0);
     for (std::size_t f = 1; f < m.frames; ++f)
       for (std::size_t i = 0; i < m.n; ++i) {
-        const double dx = wrap(m.x(f, i) - m.x(f - 1, i), m.lx);
+        const double dx = wrap_periodic(m.x(f, i) - m.x(f - 1, i), m.lx);
         const double dy = m.y(f, i) - m.y(f - 1, i);
         m.speed[f * m.n + i] = std::hypot(dx, dy) / m.interval;
       }
