@@ -503,27 +503,34 @@ TEST(ReportCli, UsageAndConfigErrorsExitTwo) {
   EXPECT_FALSE(std::filesystem::exists(dir.path / "out" / "reproduction.md"));
 }
 
+// The ci profile with yield_seeds over three packings at mu_b = 0.2,
+// Delta = 15d, and `more` experiments after it.
+std::string seeds_config(const std::string& more = "") {
+  return std::string("extends: ") + GRANUDRAG_SOURCE_DIR +
+         "/configs/ci.yaml\n"
+         "experiments:\n"
+         "  yield_seeds:\n"
+         "    target: yield\n"
+         "    fixed:\n"
+         "      scene:\n"
+         "        Delta: 15.0\n"
+         "      drag:\n"
+         "        min_time: 1000.0\n"
+         "        max_time: 4000.0\n"
+         "      yield:\n"
+         "        relative_width: 0.5\n"
+         "        max_probes: 4\n"
+         "    grid:\n"
+         "      pack.seed: [1, 2, 3]\n" +
+         more;
+}
+
 // F_Y over packings: the yield_seeds experiment, one search per pack.seed;
 // mean of the midpoints, its standard error, the range.
 TEST(ReportSeeds, YieldForceOverPackingsWithItsSpread) {
   TempDir dir;
   ArtifactStore store{dir.path};
-  const std::string text = std::string("extends: ") + GRANUDRAG_SOURCE_DIR +
-                           "/configs/ci.yaml\n"
-                           "experiments:\n"
-                           "  yield_seeds:\n"
-                           "    target: yield\n"
-                           "    fixed:\n"
-                           "      scene:\n"
-                           "        Delta: 15.0\n"
-                           "      drag:\n"
-                           "        min_time: 1000.0\n"
-                           "        max_time: 4000.0\n"
-                           "      yield:\n"
-                           "        relative_width: 0.5\n"
-                           "        max_probes: 4\n"
-                           "    grid:\n"
-                           "      pack.seed: [1, 2, 3]\n";
+  const std::string text = seeds_config();
   const std::string path = (dir.path / "seeds.yaml").string();
   std::ofstream(path) << text;
   const io::Config cfg = io::load_config(path, model::paper_schema());
@@ -564,33 +571,18 @@ TEST(ReportSeeds, YieldForceOverPackingsWithItsSpread) {
 // differs.
 TEST(ReportSeeds, DeltaIndependenceIsHeldAgainstThePackingsSpread) {
   TempDir dir;
-  const std::string text = std::string("extends: ") + GRANUDRAG_SOURCE_DIR +
-                           "/configs/ci.yaml\n"
-                           "experiments:\n"
-                           "  yield_seeds:\n"
-                           "    target: yield\n"
-                           "    fixed:\n"
-                           "      scene:\n"
-                           "        Delta: 15.0\n"
-                           "      drag:\n"
-                           "        min_time: 1000.0\n"
-                           "        max_time: 4000.0\n"
-                           "      yield:\n"
-                           "        relative_width: 0.5\n"
-                           "        max_probes: 4\n"
-                           "    grid:\n"
-                           "      pack.seed: [1, 2, 3]\n"
-                           "  yield_delta:\n"
-                           "    target: yield\n"
-                           "    fixed:\n"
-                           "      drag:\n"
-                           "        min_time: 1000.0\n"
-                           "        max_time: 4000.0\n"
-                           "      yield:\n"
-                           "        relative_width: 0.5\n"
-                           "        max_probes: 4\n"
-                           "    grid:\n"
-                           "      scene.Delta: [15.0, 20.0, 30.0]\n";
+  const std::string text = seeds_config(
+      "  yield_delta:\n"
+      "    target: yield\n"
+      "    fixed:\n"
+      "      drag:\n"
+      "        min_time: 1000.0\n"
+      "        max_time: 4000.0\n"
+      "      yield:\n"
+      "        relative_width: 0.5\n"
+      "        max_probes: 4\n"
+      "    grid:\n"
+      "      scene.Delta: [15.0, 20.0, 30.0]\n");
   const std::string path = (dir.path / "delta.yaml").string();
   std::ofstream(path) << text;
   const io::Config cfg = io::load_config(path, model::paper_schema());
