@@ -84,8 +84,9 @@ double restitution_of_collision(double dt, double gap, double v0, std::int64_t& 
 void study_timestep_impl(const Options& o) {
   std::printf("== 1 time step\n");
   const dem::Scene scene = small_bed_scene();
-  const dem::ContactParams contact;
-  const double tc = dem::shortest_collision_time(scene, contact);
+  const dem::DynamicsParams defaults;
+  const dem::ContactParams& contact = defaults.contact;
+  const double tc = dem::shortest_collision_time(scene, defaults);
   const int default_k = static_cast<int>(dem::kStepsPerCollision);
 
   // (a) Trajectory of a shaken dense bed.
@@ -168,7 +169,7 @@ void study_timestep_impl(const Options& o) {
   // tests/dem/test_collisions.cpp) show the generic behaviour.
   const int phases = o.quick ? 8 : 16;
   const double v0 = 0.1;  // d/t0
-  const double exact = dem::restitution_coefficient(contact.kn, contact.eta_n, 0.5);
+  const double exact = dem::normal_restitution(contact, 0.5);
   CsvTable rest({"steps_per_tc", "dt_t0", "mean_rel_error", "worst_rel_error", "wall_s",
                  "particle_steps", "default", "phases"});
   PlotSeries sb_worst, sb_detuned, sb_mean;

@@ -62,8 +62,14 @@ class Fig2Stage final : public FigureStage {
     law.size_ratio = ctx.real("scene.size_ratio");
     law.intruder_density = ctx.real("scene.intruder_density");
     law.mean_mass = ctx.string("fig2.eq4_mass") == "mean";
-    law.e_n = dem::restitution_coefficient(ctx.real("contact.k_n"), ctx.real("contact.eta_n"), 0.5);
-    law.e_t = dem::restitution_coefficient(ctx.real("contact.k_t"), ctx.real("contact.eta_t"), 0.5);
+    dem::ContactParams contact;  // what e_n and e_t depend on (not mu)
+    contact.law = dem::contact_law_named(ctx.string("contact.law"));
+    contact.kn = ctx.real("contact.k_n");
+    contact.kt = ctx.real("contact.k_t");
+    contact.eta_n = ctx.real("contact.eta_n");
+    contact.eta_t = ctx.real("contact.eta_t");
+    law.e_n = dem::normal_restitution(contact, 0.5);
+    law.e_t = dem::tangential_restitution(contact, 0.5);
     const double c = law.coefficient();
 
     FigureOutput out;
@@ -181,8 +187,9 @@ class Fig2Stage final : public FigureStage {
             "scene.Delta",      "scene.phi",
             "scene.N_intruder", "scene.D",
             "scene.size_ratio", "scene.intruder_density",
-            "contact.k_n",      "contact.eta_n",
-            "contact.k_t",      "contact.eta_t"};
+            "contact.law",      "contact.k_n",
+            "contact.eta_n",    "contact.k_t",
+            "contact.eta_t"};
   }
 };
 

@@ -163,9 +163,11 @@ pipeline::StageResult FigureStage::run(const pipeline::StageContext& ctx) const 
   f.table.store(r.data);
   // What the figure was made from: its keys with their values and its
   // inputs (sweep points by their overrides), all of which enter its
-  // artifact key, so the files' bytes still depend on the key alone.
+  // artifact key, so the files' bytes still depend on the key alone (a key
+  // kept out of the manifest at its default is left out here too).
   std::string keys_text;
   for (const auto& k : keys()) {
+    if (!ctx.param_in_manifest(k)) continue;
     if (!keys_text.empty()) keys_text += "; ";
     keys_text += k + "=" + io::canonical_text(ctx.param(k));
   }

@@ -78,7 +78,8 @@ struct DragLaw {
   double coefficient() const;
   double mass() const;  // the m used
 };
-// (e_n, e_t of a contact: dem::restitution_coefficient, dem/params.h.)
+// (e_n, e_t of a contact: dem::normal_restitution and
+// dem::tangential_restitution, dem/params.h.)
 
 struct FvCurve {
   std::vector<double> F, V;

@@ -14,10 +14,25 @@ const std::vector<std::string>& scene_keys() {
 }
 
 const std::vector<std::string>& dynamics_keys() {
-  static const std::vector<std::string> keys = {
-      "contact.k_n", "contact.k_t",      "contact.eta_n",  "contact.eta_t",
-      "contact.mu",  "contact.rotation", "bottom.mu_b",    "bottom.g",
-      "bottom.law",  "intruder.motion",  "integration.dt", "integration.tc_fraction"};
+  static const std::vector<std::string> keys = {"contact.law",
+                                                "contact.k_n",
+                                                "contact.k_t",
+                                                "contact.eta_n",
+                                                "contact.eta_t",
+                                                "contact.mu",
+                                                "contact.rotation",
+                                                "bottom.mu_b",
+                                                "bottom.g",
+                                                "bottom.law",
+                                                "intruder.motion",
+                                                "integration.dt",
+                                                "integration.tc_fraction"};
+  return keys;
+}
+
+const std::vector<std::string>& contact_keys() {
+  static const std::vector<std::string> keys = {"contact.law",   "contact.k_n",   "contact.k_t",
+                                                "contact.eta_n", "contact.eta_t", "contact.mu"};
   return keys;
 }
 
@@ -52,13 +67,21 @@ dem::Scene scene_of(const Keys& k, double lx, double ly, std::int64_t n_small,
 }
 
 template <class Keys>
+dem::ContactParams contact_of(const Keys& k) {
+  dem::ContactParams c;
+  c.law = dem::contact_law_named(k.string("contact.law"));
+  c.kn = k.real("contact.k_n");
+  c.kt = k.real("contact.k_t");
+  c.eta_n = k.real("contact.eta_n");
+  c.eta_t = k.real("contact.eta_t");
+  c.mu = k.real("contact.mu");
+  return c;
+}
+
+template <class Keys>
 dem::DynamicsParams dynamics_of(const Keys& k, const dem::Scene& scene) {
   dem::DynamicsParams p;
-  p.contact.kn = k.real("contact.k_n");
-  p.contact.kt = k.real("contact.k_t");
-  p.contact.eta_n = k.real("contact.eta_n");
-  p.contact.eta_t = k.real("contact.eta_t");
-  p.contact.mu = k.real("contact.mu");
+  p.contact = contact_of(k);
   p.rotation = k.boolean("contact.rotation");
   p.mu_bottom = k.real("bottom.mu_b");
   p.gravity = k.real("bottom.g");
@@ -99,6 +122,10 @@ std::string value_of(const io::Config& c, const std::string& key) {
 dem::Scene scene_from(const StageContext& ctx, const io::ArtifactData& size) {
   return scene_of(ctx, size.scalar("Lx"), size.scalar("Ly"), size.scalar_int("n_small"),
                   size.scalar_int("n_large"));
+}
+
+dem::ContactParams contact_from(const StageContext& ctx) {
+  return contact_of(ctx);
 }
 
 dem::DynamicsParams dynamics_from(const StageContext& ctx, const dem::Scene& scene,

@@ -22,10 +22,15 @@ const std::vector<std::string>& scene_keys();
 // Keys read to build dem::DynamicsParams (contact law, bottom friction,
 // intruder motion, time step).
 const std::vector<std::string>& dynamics_keys();
+// The contact law and its parameters (contact.law, k_n, k_t, eta_n, eta_t,
+// mu): a subset of dynamics_keys(), for stages that need only the law.
+const std::vector<std::string>& contact_keys();
 // Concatenation helper for Stage::keys().
 std::vector<std::string> join_keys(std::initializer_list<std::vector<std::string>> lists);
 
 dem::Scene scene_from(const StageContext& ctx, const io::ArtifactData& size);
+// The contact law and its parameters, from the keys of contact_keys().
+dem::ContactParams contact_from(const StageContext& ctx);
 // The dynamics of a stage's run, with F_drag on each intruder (k_n d; 0 for
 // a bed at rest).
 dem::DynamicsParams dynamics_from(const StageContext& ctx, const dem::Scene& scene,

@@ -10,7 +10,10 @@ Manifest make_manifest(const Stage& stage, const io::Config& config,
   Manifest m;
   m.stage = stage.name();
   m.version = stage.version();
-  for (const auto& k : stage.keys()) m.params[k] = config.value(k);
+  for (const auto& k : stage.keys()) {
+    if (io::enters_manifest(config.schema().find(k), config.value(k)))
+      m.params[k] = config.value(k);
+  }
   for (const auto& [name, t] : inputs) m.upstream[name] = t->key;
   // A search's probes are found while it runs, so their keys cannot enter
   // its manifest; the versions of the probe stage and of everything upstream

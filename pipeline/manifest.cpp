@@ -29,7 +29,9 @@ std::string Manifest::canonical() const {
   return s;
 }
 
-std::string Manifest::key() const { return io::sha256_hex(canonical()); }
+std::string Manifest::key() const {
+  return io::sha256_hex(canonical());
+}
 
 Manifest Manifest::parse(const std::string& text) {
   using nlohmann::json;
@@ -64,13 +66,16 @@ std::vector<std::string> manifest_differences(const Manifest& before, const Mani
   for (const auto& [k, v] : now.params) {
     auto it = before.params.find(k);
     if (it == before.params.end())
-      out.push_back("key " + k + " newly declared (= " + io::canonical_text(v) + ")");
+      out.push_back("key " + k + " entered the manifest (= " + io::canonical_text(v) +
+                    "; newly declared, or off a default kept out of manifests)");
     else if (io::canonical_text(it->second) != io::canonical_text(v))
       out.push_back("key " + k + " changed " + io::canonical_text(it->second) + " -> " +
                     io::canonical_text(v));
   }
   for (const auto& [k, v] : before.params)
-    if (!now.params.count(k)) out.push_back("key " + k + " no longer declared");
+    if (!now.params.count(k))
+      out.push_back("key " + k + " left the manifest (was " + io::canonical_text(v) +
+                    "; no longer declared, or back at a default kept out of manifests)");
   for (const auto& [k, v] : now.upstream) {
     auto it = before.upstream.find(k);
     if (it == before.upstream.end())

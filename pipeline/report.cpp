@@ -196,7 +196,7 @@ class ReportBuilder {
       return;
     }
     const double mean = scan.mean, lo = scan.lo, hi = scan.hi;
-    const double analytic = dem::restitution_coefficient(p.contact.kn, p.contact.eta_n, 0.5);
+    const double analytic = dem::normal_restitution(p.contact, 0.5);
     r.ours_value = mean;
     r.ours_lo = lo;
     r.ours_hi = hi;

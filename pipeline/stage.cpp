@@ -25,6 +25,10 @@ const io::Value& StageContext::param(const std::string& key) const {
   require(key);
   return config_.value(key);
 }
+bool StageContext::param_in_manifest(const std::string& key) const {
+  require(key);
+  return io::enters_manifest(config_.schema().find(key), config_.value(key));
+}
 double StageContext::real(const std::string& key) const {
   require(key);
   return config_.real(key);

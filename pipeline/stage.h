@@ -49,6 +49,8 @@ class StageContext {
                int threads);  // input names default to the map's (sorted) order
 
   const io::Value& param(const std::string& key) const;
+  // Whether the key's value enters this task's manifest (io::enters_manifest).
+  bool param_in_manifest(const std::string& key) const;
   double real(const std::string& key) const;
   std::int64_t integer(const std::string& key) const;
   bool boolean(const std::string& key) const;

@@ -35,7 +35,10 @@ CollisionOutcome run_collision(const Scene& scene, const DynamicsParams& params,
     sim.run(1);
     const State now = sim.state();
     const double dist = pair_distance(now, a, b);
-    if (dist < rc) touched = true;
+    if (dist < rc) {
+      touched = true;
+      ++out.contact_steps;
+    }
     if (touched && dist > rc) {
       const double v_after = (now.vx[a] - now.vx[b]) * nx + (now.vy[a] - now.vy[b]) * ny;
       out.ended = true;

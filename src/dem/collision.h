@@ -20,10 +20,11 @@
 namespace granudrag::dem {
 
 struct CollisionOutcome {
-  bool ended = false;         // the bodies separated within max_steps
-  double e_n = 0.0;           // -v_n(after) / v_n(before), along the initial line of centres
-  double energy_ratio = 0.0;  // kinetic energy after / before
-  std::int64_t steps = 0;     // steps taken until separation
+  bool ended = false;              // the bodies separated within max_steps
+  double e_n = 0.0;                // -v_n(after) / v_n(before), along the initial line of centres
+  double energy_ratio = 0.0;       // kinetic energy after / before
+  std::int64_t steps = 0;          // steps taken until separation
+  std::int64_t contact_steps = 0;  // of which the bodies touched at the end of the step
 };
 
 // Runs `state` (bodies a and b approaching or in contact) until a and b,

@@ -2,7 +2,32 @@
 // `evaluate` that turns the contact kinematics into a normal and a tangential
 // force (HOOMD-blue pair-evaluator style). The pair loops of the simulation
 // (disk-disk and intruder-disk) compute the kinematics and call `evaluate`;
-// adding a law means one header like this one and one test.
+// the engine is compiled once per law and picks one per run
+// (dem/contact_laws.h), as it does for the bottom-friction law, so the pair
+// loop holds no switch.
+//
+// What a law provides (LinearSpringDashpot below; HertzMindlinTsuji in
+// contact_law_hertz.h):
+//   kName, kLaw                its value of the config key contact.law and
+//                              of ContactParams::law
+//   kUsesEffectiveRadius       whether evaluate reads k.r_eff (the pair
+//                              loops compute it only then)
+//   from(ContactParams)        the law with a run's parameters
+//   evaluate(kinematics, xi)   the force, advancing the tangential spring xi
+//   normal_restitution(m_eff)  e_n of a head-on contact of effective mass
+//                              m_eff, 1 (both laws here: independent of the
+//                              impact speed and of r_eff)
+//   tangential_restitution(m_eff)  the same for the tangential spring and
+//                              dashpot alone (the e_t of the paper's Eq. 4), 1
+//   collision_time(m_eff, r_eff, v)  duration of a head-on contact at impact
+//                              speed v (d/t0), t0
+//   stiffest(r_eff, max_overlap)  the largest tangent stiffnesses and
+//                              dampings over overlaps up to max_overlap (d),
+//                              for the stability bounds of the explicit
+//                              scheme (dem/params.cpp)
+//   shortest_collision_time(m_eff, r_eff, max_overlap)  the collision time
+//                              the automatic step resolves, t0: the shortest
+//                              a contact the watchdog lets through can have
 //
 // LinearSpringDashpot implements the paper's Eqs. (2) and (3):
 //   F_n = k_n delta - eta_n v_n                                   (Eq. 2)
@@ -39,6 +64,7 @@ struct BasicContactKinematics {
   V vn;       // normal relative velocity at the force-evaluation time, d/t0
   V vt;       // tangential relative velocity at the force-evaluation time, d/t0
   V dxi;      // tangential relative displacement of the contact points over the last step, d
+  V r_eff;    // r_i r_j / (r_i + r_j), d; set only for a law with kUsesEffectiveRadius
 };
 
 template <class V>
@@ -51,7 +77,24 @@ struct BasicContactForce {
 using ContactKinematics = BasicContactKinematics<double>;
 using ContactForce = BasicContactForce<double>;
 
+// Tangent stiffnesses (force per overlap, k_n) and dampings (sqrt(m k_n)) of
+// a law at some overlap: what the stability bounds of the explicit scheme
+// are made of.
+struct ContactStiffness {
+  double kn = 0, kt = 0, eta_n = 0, eta_t = 0;
+};
+
+// The damped linear oscillator m_eff x'' = -k x - eta x' started at x = 0:
+// the half period of its contact, and -x'(end)/x'(0). Over-damped
+// (eta >= 2 sqrt(m_eff k)): the undamped half period and e = 0.
+double linear_oscillator_contact_time(double k, double eta, double m_eff);
+double linear_oscillator_restitution(double k, double eta, double m_eff);
+
 struct LinearSpringDashpot {
+  static constexpr const char* kName = "linear";
+  static constexpr ContactLaw kLaw = ContactLaw::LinearSpringDashpot;
+  static constexpr bool kUsesEffectiveRadius = false;
+
   double kn = 1.0;      // k_n
   double kt = 1.0;      // k_n
   double eta_n = 1.0;   // sqrt(m k_n)
@@ -81,6 +124,26 @@ struct LinearSpringDashpot {
     f.ft = select(f.sliding, ft_cap, ft_trial);
     xi = select(f.sliding, xi_cap, xi_trial);
     return f;
+  }
+
+  // e_n = exp(-gamma t_c), gamma = eta_n / (2 m_eff): exp(-pi) = 0.0432 for
+  // the paper's small-small pair.
+  double normal_restitution(double m_eff) const {
+    return linear_oscillator_restitution(kn, eta_n, m_eff);
+  }
+  double tangential_restitution(double m_eff) const {
+    return linear_oscillator_restitution(kt, eta_t, m_eff);
+  }
+  // t_c = pi / sqrt(k_n/m_eff - gamma^2), whatever the speed and radii.
+  double collision_time(double m_eff, double /*r_eff*/, double /*v_impact*/) const {
+    return linear_oscillator_contact_time(kn, eta_n, m_eff);
+  }
+  ContactStiffness stiffest(double /*r_eff*/, double /*max_overlap*/) const {
+    return {kn, kt, eta_n, eta_t};
+  }
+  double shortest_collision_time(double m_eff, double r_eff, double max_overlap) const {
+    (void)max_overlap;
+    return collision_time(m_eff, r_eff, 0.0);
   }
 };
 

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "dem/contact_laws.h"
+
 namespace granudrag::dem {
 
 namespace {
@@ -50,18 +52,47 @@ double effective_mass(double mi, double mj) {
   return mi * mj / (mi + mj);
 }
 
-double collision_time(double kn, double eta_n, double m_eff) {
-  const double gamma = eta_n / (2.0 * m_eff);
-  const double w2 = kn / m_eff - gamma * gamma;
-  if (w2 <= 0.0) return kPi * std::sqrt(m_eff / kn);
+double linear_oscillator_contact_time(double k, double eta, double m_eff) {
+  const double gamma = eta / (2.0 * m_eff);
+  const double w2 = k / m_eff - gamma * gamma;
+  if (w2 <= 0.0) return kPi * std::sqrt(m_eff / k);
   return kPi / std::sqrt(w2);
 }
 
-double restitution_coefficient(double kn, double eta_n, double m_eff) {
-  const double gamma = eta_n / (2.0 * m_eff);
-  const double w2 = kn / m_eff - gamma * gamma;
+double linear_oscillator_restitution(double k, double eta, double m_eff) {
+  const double gamma = eta / (2.0 * m_eff);
+  const double w2 = k / m_eff - gamma * gamma;
   if (w2 <= 0.0) return 0.0;
   return std::exp(-gamma * kPi / std::sqrt(w2));
+}
+
+const char* contact_law_name(ContactLaw law) {
+  ContactParams c;
+  c.law = law;
+  return with_contact_law(c, [](const auto& l) { return std::decay_t<decltype(l)>::kName; });
+}
+
+ContactLaw contact_law_named(const std::string& name) {
+  std::string allowed;
+#define GRANUDRAG_LAW_NAMED(Law)            \
+  if (name == Law::kName) return Law::kLaw; \
+  allowed += (allowed.empty() ? "" : ", ") + std::string(Law::kName);
+  GRANUDRAG_CONTACT_LAWS(GRANUDRAG_LAW_NAMED)
+#undef GRANUDRAG_LAW_NAMED
+  throw std::invalid_argument("dem: unknown contact law '" + name + "' (allowed: " + allowed + ")");
+}
+
+double normal_restitution(const ContactParams& c, double m_eff) {
+  return with_contact_law(c, [&](const auto& law) { return law.normal_restitution(m_eff); });
+}
+
+double tangential_restitution(const ContactParams& c, double m_eff) {
+  return with_contact_law(c, [&](const auto& law) { return law.tangential_restitution(m_eff); });
+}
+
+double collision_time(const ContactParams& c, double m_eff, double r_eff, double v_impact) {
+  return with_contact_law(
+      c, [&](const auto& law) { return law.collision_time(m_eff, r_eff, v_impact); });
 }
 
 double disk_mass(const Scene& scene, double diameter) {
@@ -69,9 +100,30 @@ double disk_mass(const Scene& scene, double diameter) {
   return scene.small_mass * r * r;
 }
 
-double shortest_collision_time(const Scene& scene, const ContactParams& c) {
+namespace {
+
+// The lightest pair, small-small, and the largest overlap the watchdog lets
+// through: what the time-step bounds are computed for.
+struct LightestPair {
+  double m_eff_n, m_eff_t, r_eff, max_overlap;
+};
+LightestPair lightest_pair(const Scene& scene, const DynamicsParams& p) {
   const double m = scene.small_mass;
-  return collision_time(c.kn, c.eta_n, effective_mass(m, m));
+  const double m_eff_n = effective_mass(m, m);
+  // With rotation a tangential contact force also spins both disks: the
+  // tangential effective mass is 1 / (3/m + 3/m) = m/6 for disks (I = m r^2/2).
+  const double m_eff_t = p.rotation ? m / 6.0 : m_eff_n;
+  return {m_eff_n, m_eff_t, 0.25 * scene.small_diameter,
+          p.max_overlap_fraction * scene.small_diameter};
+}
+
+}  // namespace
+
+double shortest_collision_time(const Scene& scene, const DynamicsParams& p) {
+  const LightestPair l = lightest_pair(scene, p);
+  return with_contact_law(p.contact, [&](const auto& law) {
+    return law.shortest_collision_time(l.m_eff_n, l.r_eff, l.max_overlap);
+  });
 }
 
 double default_time_step(const Scene& scene, const ContactParams& c) {
@@ -81,12 +133,12 @@ double default_time_step(const Scene& scene, const ContactParams& c) {
 }
 
 double automatic_time_step(const Scene& scene, const DynamicsParams& p, double tc_fraction) {
-  const ContactParams& c = p.contact;
-  const double m = scene.small_mass;
-  const double m_eff_n = effective_mass(m, m);
-  const double m_eff_t = p.rotation ? m / 6.0 : m_eff_n;
+  const LightestPair l = lightest_pair(scene, p);
+  const ContactStiffness c = with_contact_law(
+      p.contact, [&](const auto& law) { return law.stiffest(l.r_eff, l.max_overlap); });
+  const double m_eff_n = l.m_eff_n, m_eff_t = l.m_eff_t;
   const double tc =
-      std::min(shortest_collision_time(scene, c), 2.0 * kPi * std::sqrt(m_eff_n / c.kn));
+      std::min(shortest_collision_time(scene, p), 2.0 * kPi * std::sqrt(m_eff_n / c.kn));
   double dt = tc_fraction * tc;
   dt = std::min(dt, 2.0 * std::sqrt(m_eff_n / c.kn) / 8.0);
   if (c.kt > 0) dt = std::min(dt, 2.0 * std::sqrt(m_eff_t / c.kt) / 8.0);
@@ -99,12 +151,10 @@ void check_time_step(double dt, const Scene& scene, const DynamicsParams& p) {
   if (!(dt > 0.0) || !std::isfinite(dt))
     throw std::invalid_argument("dem: time step dt = " + fmt(dt) +
                                 " t0 must be positive and finite");
-  const ContactParams& c = p.contact;
-  const double m = scene.small_mass;
-  const double m_eff_n = effective_mass(m, m);
-  // With rotation a tangential contact force also spins both disks: the
-  // tangential effective mass is 1 / (3/m + 3/m) = m/6 for disks (I = m r^2/2).
-  const double m_eff_t = p.rotation ? m / 6.0 : m_eff_n;
+  const LightestPair l = lightest_pair(scene, p);
+  const ContactStiffness c = with_contact_law(
+      p.contact, [&](const auto& law) { return law.stiffest(l.r_eff, l.max_overlap); });
+  const double m_eff_n = l.m_eff_n, m_eff_t = l.m_eff_t;
   struct Bound {
     const char* what;
     double value;
@@ -122,8 +172,8 @@ void check_time_step(double dt, const Scene& scene, const DynamicsParams& p) {
     if (!(dt < b.value)) {
       throw std::invalid_argument(
           "dem: time step dt = " + fmt(dt) + " t0 is beyond the stability bound of the " + b.what +
-          " = " + fmt(b.value) + " t0 (small-small pair); the automatic step (dt = 0) is " +
-          fmt(automatic_time_step(scene, p)) + " t0");
+          " = " + fmt(b.value) + " t0 (small-small pair, " + contact_law_name(p.contact.law) +
+          " law); the automatic step (dt = 0) is " + fmt(automatic_time_step(scene, p)) + " t0");
     }
   }
 }

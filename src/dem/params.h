@@ -45,9 +45,18 @@ struct Scene {
 // 124 wall disks).
 Scene paper_scene();
 
-// Contact parameters of the linear spring-dashpot law with Coulomb friction
-// (paper Eqs. 2-3).
+// Which contact law the pair loops evaluate (dem/contact_laws.h).
+enum class ContactLaw {
+  LinearSpringDashpot,  // default: the paper's Eqs. 2-3 (contact_law.h)
+  HertzMindlinTsuji,    // stiffness and damping growing with the overlap (contact_law_hertz.h)
+};
+
+// The contact law and its parameters: the paper's linear spring-dashpot law
+// with Coulomb friction (Eqs. 2-3) by default. For the Hertz-Mindlin law the
+// stiffnesses are scaled by sqrt(r_eff delta) and the dashpots by
+// (r_eff delta)^(1/4) (contact_law_hertz.h).
 struct ContactParams {
+  ContactLaw law = ContactLaw::LinearSpringDashpot;
   double kn = 1.0;     // normal stiffness k_n, k_n (force per overlap)
   double kt = 1.0;     // tangential stiffness k_t, k_n
   double eta_n = 1.0;  // normal dashpot eta_n, sqrt(m k_n)
@@ -105,16 +114,29 @@ double effective_mass(double mi, double mj);
 // when it is 0, d.
 double resolve_contact_skin(const DynamicsParams& p);
 
-// Duration of a head-on contact of the linear spring-dashpot with effective
-// mass m_eff: t_c = pi / sqrt(k/m_eff - (eta/(2 m_eff))^2), t0. Returns the
-// undamped half period pi sqrt(m_eff/k) if the pair is over-damped.
-double collision_time(double kn, double eta_n, double m_eff);
+// The contact law's value of the config key contact.law ("linear",
+// "hertz_mindlin"), and back (std::invalid_argument for another name).
+const char* contact_law_name(ContactLaw law);
+ContactLaw contact_law_named(const std::string& name);
 
-// Analytic normal restitution exp(-gamma t_c) with gamma = eta/(2 m_eff), 1.
-double restitution_coefficient(double kn, double eta_n, double m_eff);
+// Normal restitution of a head-on contact of effective mass m_eff under the
+// law of c: exp(-pi) = 0.0432 for the paper's small-small pair (m_eff =
+// m/2). Both laws give one value at every impact speed, 1.
+double normal_restitution(const ContactParams& c, double m_eff);
+// The same for the tangential spring and dashpot alone (the e_t of Eq. 4), 1.
+double tangential_restitution(const ContactParams& c, double m_eff);
 
-// The shortest collision time of the scene (the small-small pair), t0.
-double shortest_collision_time(const Scene& scene, const ContactParams& c);
+// Duration of a head-on contact of effective mass m_eff and radius r_eff
+// (d) at impact speed v (d/t0) under the law of c; for the linear law
+// pi / sqrt(k_n/m_eff - (eta_n/(2 m_eff))^2) at any speed (the undamped
+// half period when over-damped), t0.
+double collision_time(const ContactParams& c, double m_eff, double r_eff, double v_impact);
+
+// The collision time the automatic step resolves: the shortest of a
+// small-small contact (m_eff = m/2, r_eff = d/4) the watchdog lets through
+// (overlap up to max_overlap_fraction d), t0. Pi t0 for the paper's
+// parameters.
+double shortest_collision_time(const Scene& scene, const DynamicsParams& p);
 
 // Default time step t_c / 50 of the small-small pair: 0.0628 t0 for the
 // paper's parameters (see docs: e_n within 1.3% of exp(-pi) there).
@@ -134,7 +156,9 @@ double automatic_time_step(const Scene& scene, const DynamicsParams& p,
 
 // Stability bounds of the explicit scheme for the lightest pair (the
 // small-small pair: m_eff = m/2; with rotation the tangential effective mass
-// is m/6): spring 2 sqrt(m_eff / k), dashpot 2 m_eff / eta. Throws
+// is m/6): spring 2 sqrt(m_eff / k), dashpot 2 m_eff / eta, with the law's
+// stiffest k and eta up to the watchdog's overlap (the linear law's are its
+// constants). Throws
 // std::invalid_argument naming the violated bound when dt is not below both.
 void check_time_step(double dt, const Scene& scene, const DynamicsParams& p);
 

@@ -89,7 +89,6 @@ Simulation::Impl::Impl(const Scene& s, const DynamicsParams& prm, const State& s
   dt = resolve_time_step(scene, p);
   hdt = 0.5 * dt;
   mu_g = p.mu_bottom * p.gravity;
-  law = LinearSpringDashpot::from(p.contact);
   threads = std::max(1, p.threads);
   drag_force = p.drag_force;
   if (!(p.neighbor_skin > 0) || !(p.intruder_skin > 0))
@@ -228,12 +227,17 @@ Simulation::Impl::Impl(const Scene& s, const DynamicsParams& prm, const State& s
   if (!st.forces_valid) initial_forces();
 }
 
+// The one place the contact law and rotation are chosen: everything the
+// step loop calls is compiled for both as template arguments.
 void Simulation::Impl::advance(std::int64_t steps) {
   if (steps <= 0) return;
-  if (p.rotation)
-    advance_impl<true>(steps);
-  else
-    advance_impl<false>(steps);
+  with_contact_law(p.contact, [&](const auto& law) {
+    using Law = std::decay_t<decltype(law)>;
+    if (p.rotation)
+      advance_impl<true, Law>(steps);
+    else
+      advance_impl<false, Law>(steps);
+  });
 }
 
 // Two barriers per step. The end of a step needs none: the next kick +
@@ -243,7 +247,7 @@ void Simulation::Impl::advance(std::int64_t steps) {
 // are read after the barrier that follows their writing: the drift's and
 // the previous step's kick's after the first, the pair forces' after the
 // second, the last step's kick's after the parallel region.
-template <bool kRot>
+template <bool kRot, class Law>
 void Simulation::Impl::advance_impl(std::int64_t steps) {
   std::int64_t error_step = -1;  // the step to report, when the watchdog trips
   if (static_cast<int>(slots.size()) < threads) slots.assign(threads, ThreadSlot{});
@@ -330,8 +334,8 @@ void Simulation::Impl::advance_impl(std::int64_t steps) {
       // C + D: the pair forces and the intruder contacts of the thread's
       // share of rows.
       if (timed) t_phase = std::chrono::steady_clock::now();
-      pair_forces<kRot>(i0, i1, slot);
-      slot.overlap_flag |= intruder_contacts<kRot>(i0, i1);
+      pair_forces<kRot, Law>(i0, i1, slot);
+      slot.overlap_flag |= intruder_contacts<kRot, Law>(i0, i1);
       if (timed) slot.busy_rows += since(t_phase);
       step_barrier.wait();
       int overlap_flags = 0;
@@ -429,10 +433,11 @@ void Simulation::Impl::initial_forces() {
   }
   ThreadSlot slot;
   int flag = 0;
-  auto body = [&](auto rot) {
+  auto body = [&](auto rot, const auto& law) {
     constexpr bool kRot = decltype(rot)::value;
-    pair_forces<kRot>(0, n, slot);
-    flag = intruder_contacts<kRot>(0, n);
+    using Law = std::decay_t<decltype(law)>;
+    pair_forces<kRot, Law>(0, n, slot);
+    flag = intruder_contacts<kRot, Law>(0, n);
     intruder_totals();
     // Gather without kicking: reuse gather_kick on a copy of the velocities.
     std::vector<double> keep_vx = vx, keep_vy = vy, keep_om = omega;
@@ -441,10 +446,12 @@ void Simulation::Impl::initial_forces() {
     vy = keep_vy;
     if constexpr (kRot) omega = keep_om;
   };
-  if (p.rotation)
-    body(std::true_type{});
-  else
-    body(std::false_type{});
+  with_contact_law(p.contact, [&](const auto& law) {
+    if (p.rotation)
+      body(std::true_type{}, law);
+    else
+      body(std::false_type{}, law);
+  });
 }
 
 // ------------------------------------------------------------------ public
@@ -664,7 +671,7 @@ std::vector<ContactRecord> Simulation::contacts() const {
     c.ft = cfx * -ny + cfy * nx;
     c.overlap = rc - r;
     c.xi = cxi;
-    c.sliding = std::fabs(c.ft) >= m.law.mu * std::max(c.fn, 0.0) * (1.0 - 1e-9);
+    c.sliding = std::fabs(c.ft) >= m.p.contact.mu * std::max(c.fn, 0.0) * (1.0 - 1e-9);
   };
   for (std::int32_t i = 0; i < m.n; ++i) {
     for (std::int32_t q = m.cand_list.row_start[i]; q < m.cand_list.row_start[i + 1]; ++q) {

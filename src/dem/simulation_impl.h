@@ -27,7 +27,7 @@
 #include <utility>
 
 #include "dem/barrier.h"
-#include "dem/contact_law.h"
+#include "dem/contact_laws.h"
 #include "dem/neighbor.h"
 #include "dem/simulation.h"
 
@@ -446,9 +446,10 @@ using namespace sim_detail;
 // difference (dvx, dvy), the half-step one (dhx, dhy) and, with rotation,
 // the spin terms r_i w_i + r_j w_j at the full and half step.
 // V is double, or Lane2 for two pairs at once (dem/lanes.h).
+// r_eff = r_i r_j / (r_i + r_j) is set only for a law that reads it.
 template <class V = double>
 struct PairInput {
-  V dx, dy, rc, dvx, dvy, dhx, dhy, spin_full, spin_half;
+  V dx, dy, rc, dvx, dvy, dhx, dhy, spin_full, spin_half, r_eff;
 };
 
 template <class V = double>
@@ -478,6 +479,7 @@ template <class Law, class V>
   k.vn = in.dvx * nx + in.dvy * ny;
   k.vt = in.dvx * tx + in.dvy * ty - in.spin_full;
   k.dxi = dt * (in.dhx * tx + in.dhy * ty - in.spin_half);
+  if constexpr (Law::kUsesEffectiveRadius) k.r_eff = in.r_eff;
   V spring = xi;
   const BasicContactForce<V> f = law.evaluate(k, spring);
   xi = select(touching, spring, V{});
@@ -490,8 +492,8 @@ template <class Law, class V>
 
 // The input of a disk pair (of two, one per lane, for V = Lane2), read
 // through at_i(a) and at_j(a), the values of per-disk array a at the pair's
-// i and j; ri and rj receive the radii.
-template <bool kRot, class V, class AtI, class AtJ>
+// i and j; ri and rj receive the radii. kReff: the law reads r_eff.
+template <bool kRot, bool kReff, class V, class AtI, class AtJ>
 [[gnu::always_inline]] inline PairInput<V> disk_pair_input(
     AtI at_i, AtJ at_j, const double* __restrict X, const double* __restrict Y,
     const double* __restrict R, const double* __restrict VPX, const double* __restrict VPY,
@@ -514,6 +516,7 @@ template <bool kRot, class V, class AtI, class AtJ>
     in.spin_full = V{};
     in.spin_half = V{};
   }
+  if constexpr (kReff) in.r_eff = ri * rj / in.rc;
   return in;
 }
 
@@ -527,7 +530,12 @@ template <bool kRot, class V, class AtI, class AtJ>
 struct Simulation::Impl {
   Scene scene;
   DynamicsParams p;
-  LinearSpringDashpot law;
+  // The contact law Law (the one p.contact.law names: advance picks it)
+  // with this run's parameters.
+  template <class Law>
+  Law contact_law() const {
+    return Law::from(p.contact);
+  }
   double dt = 0, hdt = 0, mu_g = 0;
   int threads = 1;
 
@@ -647,13 +655,13 @@ struct Simulation::Impl {
   void choose_contact_skin();
   void compute_shares(int nt);
   void rebuild_intruders();
-  template <bool kRot>
+  template <bool kRot, class Law>
   void pair_forces(std::int32_t i0, std::int32_t i1, ThreadSlot& slot);  // rows [i0, i1)
-  template <bool kRot>
+  template <bool kRot, class Law>
   int far_pair_forces(std::int32_t k0, std::int32_t k1, ThreadSlot& slot);  // the overlap flag
   template <bool kRot>
   void gather_all_pairs(std::int32_t i);
-  template <bool kRot>
+  template <bool kRot, class Law>
   int intruder_contacts(std::int32_t i0, std::int32_t i1);  // returns the overlap flag
   void intruder_totals();
   // team: the slots of the threads whose pair forces this gathers
@@ -663,7 +671,7 @@ struct Simulation::Impl {
                    int team_size, bool ahead);
   void intruder_kick();
   void advance(std::int64_t steps);
-  template <bool kRot>
+  template <bool kRot, class Law>
   void advance_impl(std::int64_t steps);
   void initial_forces();
   [[noreturn]] void diagnose(std::int64_t at_step) const;

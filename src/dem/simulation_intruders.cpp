@@ -69,8 +69,9 @@ void Simulation::Impl::intruder_kick_drift(double& idisp) {
 // Intruder k is "i" of each pair (n points from the disk to the intruder
 // centre); the disk receives the negative force, accumulated over the
 // intruders in the order k = 0, 1, ... as when one thread does all.
-template <bool kRot>
+template <bool kRot, class Law>
 int Simulation::Impl::intruder_contacts(std::int32_t i0, std::int32_t i1) {
+  const Law law = contact_law<Law>();
   int overlap_flag = 0;
   for (int k = 0; k < ni; ++k) {
     IntruderContacts& c = ic[k];
@@ -96,6 +97,7 @@ int Simulation::Impl::intruder_contacts(std::int32_t i0, std::int32_t i1) {
         in.spin_full = 0.0;
         in.spin_half = 0.0;
       }
+      if constexpr (Law::kUsesEffectiveRadius) in.r_eff = R * radius[j] / in.rc;
       PairOutput o;
       if (evaluate_pair(law, in, dt, c.xi[q], o)) {
         c.fx[q] = o.fx;
@@ -139,7 +141,10 @@ void Simulation::Impl::intruder_kick() {
   ++isum_steps;
 }
 
-template int Simulation::Impl::intruder_contacts<true>(std::int32_t, std::int32_t);
-template int Simulation::Impl::intruder_contacts<false>(std::int32_t, std::int32_t);
+#define GRANUDRAG_INTRUDER_CONTACTS(Law)                                                   \
+  template int Simulation::Impl::intruder_contacts<true, Law>(std::int32_t, std::int32_t); \
+  template int Simulation::Impl::intruder_contacts<false, Law>(std::int32_t, std::int32_t);
+GRANUDRAG_CONTACT_LAWS(GRANUDRAG_INTRUDER_CONTACTS)
+#undef GRANUDRAG_INTRUDER_CONTACTS
 
 }  // namespace granudrag::dem

@@ -8,7 +8,7 @@
 
 namespace granudrag::dem {
 
-template <bool kRot>
+template <bool kRot, class Law>
 int disk_pair_loop(std::int32_t q0, std::int32_t q1, const std::int32_t* __restrict own,
                    const std::int32_t* __restrict nb, const double* __restrict X,
                    const double* __restrict Y, const double* __restrict R,
@@ -16,8 +16,8 @@ int disk_pair_loop(std::int32_t q0, std::int32_t q1, const std::int32_t* __restr
                    const double* __restrict VHX, const double* __restrict VHY,
                    const double* __restrict OMP, const double* __restrict OMH,
                    double* __restrict pxi, double* __restrict ofx, double* __restrict ofy,
-                   double* __restrict oft, const LinearSpringDashpot lw, const double box,
-                   const double half_box, const double h, const double limit) {
+                   double* __restrict oft, const Law lw, const double box, const double half_box,
+                   const double h, const double limit) {
   int flag = 0;
   std::int32_t q = q0;
   if constexpr (!kVectorisedLoops) {
@@ -26,7 +26,7 @@ int disk_pair_loop(std::int32_t q0, std::int32_t q1, const std::int32_t* __restr
     for (; q + 1 < q1; q += 2) {
       const std::int32_t i0 = own[q], i1 = own[q + 1], j0 = nb[q], j1 = nb[q + 1];
       Lane2 ri, rj;
-      const PairInput<Lane2> in = disk_pair_input<kRot>(
+      const PairInput<Lane2> in = disk_pair_input<kRot, Law::kUsesEffectiveRadius>(
           [&](const double* a) {
             return Lane2{a[i0], a[i1]};
           },
@@ -53,7 +53,7 @@ int disk_pair_loop(std::int32_t q0, std::int32_t q1, const std::int32_t* __restr
   for (; q < q1; ++q) {
     const std::int32_t i = own[q], j = nb[q];
     double ri, rj;
-    const PairInput<double> in = disk_pair_input<kRot>(
+    const PairInput<double> in = disk_pair_input<kRot, Law::kUsesEffectiveRadius>(
         [&](const double* a) { return a[i]; }, [&](const double* a) { return a[j]; }, X, Y, R, VPX,
         VPY, VHX, VHY, OMP, OMH, box, half_box, ri, rj);
     if constexpr (!kVectorisedLoops) {
@@ -112,15 +112,15 @@ std::int32_t test_far_pairs(std::int32_t k0, std::int32_t k1, const std::int32_t
 // The pairs of rows [i0, i1), the disks of the calling thread's share: the
 // near list's over the flat pair loop, then the far block's. Each pair's
 // result does not depend on who computes it.
-template <bool kRot>
+template <bool kRot, class Law>
 void Simulation::Impl::pair_forces(std::int32_t i0, std::int32_t i1, ThreadSlot& slot) {
   const std::int32_t q0 = near.row_start[i0], q1 = near.row_start[i1];
-  slot.overlap_flag = disk_pair_loop<kRot>(
+  slot.overlap_flag = disk_pair_loop<kRot, Law>(
       q0, q1, near.owner.data(), near.nbr.data(), x.data(), y.data(), radius.data(), vpx.data(),
       vpy.data(), vhx.data(), vhy.data(), kRot ? omp.data() : nullptr, kRot ? omh.data() : nullptr,
-      near_xi.data(), pfx.data(), pfy.data(), kRot ? pft.data() : nullptr, law, lx, half_lx, dt,
-      overlap_limit);
-  slot.overlap_flag |= far_pair_forces<kRot>(far.row_start[i0], far.row_start[i1], slot);
+      near_xi.data(), pfx.data(), pfy.data(), kRot ? pft.data() : nullptr, contact_law<Law>(), lx,
+      half_lx, dt, overlap_limit);
+  slot.overlap_flag |= far_pair_forces<kRot, Law>(far.row_start[i0], far.row_start[i1], slot);
 }
 
 // The far pairs of slots [k0, k1). Open at the draw, nearly all stay open
@@ -129,9 +129,10 @@ void Simulation::Impl::pair_forces(std::int32_t i0, std::int32_t i1, ThreadSlot&
 // touched at the last test, are they evaluated one by one by the pair loop
 // itself (the same arithmetic: an open pair's spring and forces become
 // zero). The touching ones are noted for the gather (gather_all_pairs).
-template <bool kRot>
+template <bool kRot, class Law>
 int Simulation::Impl::far_pair_forces(std::int32_t k0, std::int32_t k1, ThreadSlot& slot) {
   slot.far_touching.clear();
+  const Law law = contact_law<Law>();
   if (k0 >= k1 || !test_far_pairs(k0, k1, far.owner.data(), far.nbr.data(), far_live.data(),
                                   far_hit.data(), x.data(), y.data(), radius.data(), lx, half_lx))
     return 0;
@@ -149,12 +150,12 @@ int Simulation::Impl::far_pair_forces(std::int32_t k0, std::int32_t k1, ThreadSl
     if (!far_hit[k]) continue;
     const bool touching =
         disks_touch(far.owner[k], far.nbr[k], x.data(), y.data(), radius.data(), lx, half_lx);
-    flag |= disk_pair_loop<kRot>(k, k + 1, far.owner.data(), far.nbr.data(), x.data(), y.data(),
-                                 radius.data(), vpx.data(), vpy.data(), vhx.data(), vhy.data(),
-                                 kRot ? omp.data() : nullptr, kRot ? omh.data() : nullptr,
-                                 far_xi.data(), pfx.data() + near_pairs, pfy.data() + near_pairs,
-                                 kRot ? pft.data() + near_pairs : nullptr, law, lx, half_lx, dt,
-                                 overlap_limit);
+    flag |= disk_pair_loop<kRot, Law>(
+        k, k + 1, far.owner.data(), far.nbr.data(), x.data(), y.data(), radius.data(), vpx.data(),
+        vpy.data(), vhx.data(), vhy.data(), kRot ? omp.data() : nullptr,
+        kRot ? omh.data() : nullptr, far_xi.data(), pfx.data() + near_pairs,
+        pfy.data() + near_pairs, kRot ? pft.data() + near_pairs : nullptr, law, lx, half_lx, dt,
+        overlap_limit);
     far_live[k] = touching ? 1 : 0;
     if (touching) slot.far_touching.push_back(k);
   }
@@ -162,9 +163,14 @@ int Simulation::Impl::far_pair_forces(std::int32_t k0, std::int32_t k1, ThreadSl
   return flag;
 }
 
-template void Simulation::Impl::pair_forces<true>(std::int32_t, std::int32_t, ThreadSlot&);
-template void Simulation::Impl::pair_forces<false>(std::int32_t, std::int32_t, ThreadSlot&);
-template int Simulation::Impl::far_pair_forces<true>(std::int32_t, std::int32_t, ThreadSlot&);
-template int Simulation::Impl::far_pair_forces<false>(std::int32_t, std::int32_t, ThreadSlot&);
+#define GRANUDRAG_PAIR_FORCES(kRot, Law)                                                           \
+  template void Simulation::Impl::pair_forces<kRot, Law>(std::int32_t, std::int32_t, ThreadSlot&); \
+  template int Simulation::Impl::far_pair_forces<kRot, Law>(std::int32_t, std::int32_t,            \
+                                                            ThreadSlot&);
+#define GRANUDRAG_PAIR_FORCES_OF(Law) \
+  GRANUDRAG_PAIR_FORCES(true, Law) GRANUDRAG_PAIR_FORCES(false, Law)
+GRANUDRAG_CONTACT_LAWS(GRANUDRAG_PAIR_FORCES_OF)
+#undef GRANUDRAG_PAIR_FORCES_OF
+#undef GRANUDRAG_PAIR_FORCES
 
 }  // namespace granudrag::dem

@@ -51,6 +51,11 @@ std::string canonical_text(const Value& v) {
   return std::visit(Visitor{}, v);
 }
 
+bool enters_manifest(const ParamSpec* spec, const Value& v) {
+  return !(spec && spec->manifest_omits_default &&
+           canonical_text(v) == canonical_text(spec->default_value));
+}
+
 const char* type_name(ValueType t) {
   switch (t) {
     case ValueType::Bool:

@@ -30,6 +30,10 @@ using Value = std::variant<bool, std::int64_t, double, std::string, std::vector<
 // Canonical, round-trip-exact text of a value (shortest decimal that parses
 // back to the same double; strings JSON-quoted). Used in manifests and errors.
 std::string canonical_text(const Value& v);
+struct ParamSpec;
+// Whether key `spec` with value v enters a manifest (false only for a key
+// with manifest_omits_default at its default); a null spec enters.
+bool enters_manifest(const ParamSpec* spec, const Value& v);
 const char* type_name(ValueType t);
 
 struct Range {
@@ -48,12 +52,17 @@ struct ParamSpec {
   Range range;                       // numeric bounds (each list element too)
   std::vector<std::string> choices;  // for String: allowed values (empty = any)
   std::size_t min_list_size = 0;     // for RealList
+  // A key added after artifacts were made with what its default does: at
+  // the default it stays out of the manifests (their canonical text, so the
+  // artifact keys those artifacts have are still theirs); any other value
+  // enters them.
+  bool manifest_omits_default = false;
 };
 
 struct SourceLocation {
-  std::string file;  // empty: the schema default
-  int line = 0;      // 1-based; 0 = unknown
-  int column = 0;    // 1-based
+  std::string file;         // empty: the schema default
+  int line = 0;             // 1-based; 0 = unknown
+  int column = 0;           // 1-based
   std::string str() const;  // "file:line:column" or "default"
 };
 

@@ -60,10 +60,17 @@ io::Schema build() {
   s.add(real("scene.Delta", 20.0, "d", open_closed(0.0, 1e4),
              "centre-to-centre distance of neighbouring intruders (along y)"));
   // --- contact law (Eqs. 2-3)
+  ParamSpec law = choice("contact.law", "linear", {"linear", "hertz_mindlin"},
+                         "linear: the paper's spring-dashpot, Eqs. (2)-(3); hertz_mindlin: "
+                         "stiffnesses times sqrt(r_eff delta) and dashpots times "
+                         "(r_eff delta)^(1/4) (Tsuji damping: e_n independent of the speed)");
+  law.manifest_omits_default = true;  // added after the linear law's artifacts
+  s.add(std::move(law));
   s.add(
       real("contact.k_n", 1.0, "k_n", open_closed(0.0, 1e6), "normal spring constant (the unit)"));
   s.add(real("contact.k_t", 1.0, "k_n", closed(0.0, 1e6), "tangential spring constant"));
-  s.add(real("contact.eta_n", 1.0, "sqrt(m k_n)", closed(0.0, 1e6), "normal dashpot"));
+  s.add(real("contact.eta_n", 1.0, "sqrt(m k_n)", closed(0.0, 1e6),
+             "normal dashpot (paper: e_n = exp(-pi) for a small-small pair)"));
   s.add(real("contact.eta_t", 1.0, "sqrt(m k_n)", closed(0.0, 1e6), "tangential dashpot"));
   s.add(real("contact.mu", 0.2, "1", closed(0.0, 10.0), "interparticle Coulomb friction"));
   s.add(boolean("contact.rotation", true,

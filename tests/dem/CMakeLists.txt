@@ -2,7 +2,7 @@
 # watchdog (fast), and the paper scene (packing, equilibration, determinism,
 # state round trip).
 granudrag_test(granudrag_dem_tests
-  SOURCES test_contact_law.cpp test_collisions.cpp test_bottom_friction.cpp test_boundaries.cpp
+  SOURCES test_contact_law.cpp test_contact_law_hertz.cpp test_collisions.cpp test_bottom_friction.cpp test_boundaries.cpp
           test_watchdog.cpp test_state.cpp test_stability.cpp test_lanes.cpp
           test_neighbor.cpp test_barrier.cpp test_gather.cpp
   LIBS granudrag_dem

@@ -106,7 +106,7 @@ inline PhaseScan phase_scan(Partner partner, double dt, const DynamicsParams& ba
     PairSetup s = head_on(partner, gap, v0);
     DynamicsParams p = base;
     p.dt = dt;
-    const double exact = restitution_coefficient(p.contact.kn, p.contact.eta_n, s.m_eff);
+    const double exact = normal_restitution(p.contact, s.m_eff);
     const Outcome o = collide(s, p);
     r.worst = std::max(r.worst, std::fabs(o.e_n / exact - 1.0));
     r.mean += (o.e_n / exact - 1.0) / phases;

@@ -22,10 +22,10 @@ using namespace test::collision;
 
 TEST(Collision, DefaultTimeStepIsTcOver50) {
   const Scene scene = paper_scene();
-  EXPECT_NEAR(shortest_collision_time(scene, ContactParams{}), pi(),
+  EXPECT_NEAR(shortest_collision_time(scene, DynamicsParams{}), pi(),
               1e-12);  // omega = 1 for m_eff = 1/2, eta = 1
   EXPECT_NEAR(default_time_step(scene, ContactParams{}), pi() / 50.0, 1e-15);
-  EXPECT_NEAR(restitution_coefficient(1.0, 1.0, 0.5), std::exp(-pi()), 1e-15);
+  EXPECT_NEAR(normal_restitution(ContactParams{}, 0.5), std::exp(-pi()), 1e-15);
   Simulation sim(test::open_scene(10, 10, 1, 0), DynamicsParams{},
                  make_state(test::open_scene(10, 10, 1, 0), {{0, 0, false}}));
   EXPECT_DOUBLE_EQ(sim.dt(), pi() / 50.0);
@@ -74,13 +74,13 @@ TEST(Collision, OtherPairsMatchTheDampedOscillator) {
     const PhaseScan coarse = phase_scan(partner, pi() / 50.0, params_for(0.0), 16);
     std::printf(
         "m_eff = %.4f (analytic e_n %.5f): t_c/400 worst %.4f; t_c/50 mean %+.4f worst %.4f\n",
-        m_eff, restitution_coefficient(1.0, 1.0, m_eff), fine.worst, coarse.mean, coarse.worst);
+        m_eff, normal_restitution(ContactParams{}, m_eff), fine.worst, coarse.mean, coarse.worst);
     EXPECT_LT(fine.worst, 0.02) << "m_eff = " << m_eff;
     EXPECT_LT(std::fabs(coarse.mean), 0.05) << "m_eff = " << m_eff;
   }
   // The analytic values themselves (small-large, small-wall).
-  EXPECT_NEAR(restitution_coefficient(1.0, 1.0, 1.96 / 2.96), 0.0866, 5e-4);
-  EXPECT_NEAR(restitution_coefficient(1.0, 1.0, 1.0), std::exp(-pi() / std::sqrt(3.0)), 1e-15);
+  EXPECT_NEAR(normal_restitution(ContactParams{}, 1.96 / 2.96), 0.0866, 5e-4);
+  EXPECT_NEAR(normal_restitution(ContactParams{}, 1.0), std::exp(-pi() / std::sqrt(3.0)), 1e-15);
 }
 
 // Without damping the energy error of one collision (worst over onset

@@ -10,7 +10,7 @@ namespace {
 TEST(ContactLaw, NormalForceIsSpringPlusDashpot) {
   const LinearSpringDashpot law;  // k_n = 1, eta_n = 1
   double xi = 0.0;
-  const ContactForce f = law.evaluate({0.01, -0.1, 0.0, 0.0}, xi);
+  const ContactForce f = law.evaluate({0.01, -0.1, 0.0, 0.0, 0.0}, xi);
   EXPECT_DOUBLE_EQ(f.fn, 0.01 + 0.1);  // k delta - eta v_n, v_n < 0 approaching
   EXPECT_EQ(f.ft, 0.0);
 }
@@ -18,7 +18,7 @@ TEST(ContactLaw, NormalForceIsSpringPlusDashpot) {
 TEST(ContactLaw, StickBelowTheCoulombCap) {
   const LinearSpringDashpot law;
   double xi = 0.0;
-  const ContactForce f = law.evaluate({0.01, -0.1, 0.01, 0.001}, xi);
+  const ContactForce f = law.evaluate({0.01, -0.1, 0.01, 0.001, 0.0}, xi);
   EXPECT_FALSE(f.sliding);
   EXPECT_DOUBLE_EQ(xi, 0.001);
   EXPECT_DOUBLE_EQ(f.ft, -0.001 - 0.01);  // -k_t xi - eta_t v_t, |.| < 0.2 * 0.11
@@ -27,7 +27,7 @@ TEST(ContactLaw, StickBelowTheCoulombCap) {
 TEST(ContactLaw, SlipResetsTheSpringToTheCap) {
   const LinearSpringDashpot law;
   double xi = 0.0;
-  const ContactForce f = law.evaluate({0.01, -0.1, 0.01, 0.05}, xi);
+  const ContactForce f = law.evaluate({0.01, -0.1, 0.01, 0.05, 0.0}, xi);
   EXPECT_TRUE(f.sliding);
   EXPECT_DOUBLE_EQ(f.ft, -0.2 * 0.11);
   // After the reset the trial force of the spring equals the cap exactly.
@@ -38,7 +38,7 @@ TEST(ContactLaw, SlipResetsTheSpringToTheCap) {
 TEST(ContactLaw, AttractiveNormalForceAllowsNoFriction) {
   const LinearSpringDashpot law;
   double xi = 0.003;
-  const ContactForce f = law.evaluate({0.001, 0.1, 0.02, 0.0}, xi);
+  const ContactForce f = law.evaluate({0.001, 0.1, 0.02, 0.0, 0.0}, xi);
   EXPECT_DOUBLE_EQ(f.fn, 0.001 - 0.1);  // dashpot attraction near separation is kept
   EXPECT_EQ(f.ft, 0.0);
   EXPECT_TRUE(f.sliding);

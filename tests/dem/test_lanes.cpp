@@ -12,7 +12,7 @@
 #include <limits>
 #include <vector>
 
-#include "dem/contact_law.h"
+#include "dem/contact_laws.h"
 #include "dem/lanes.h"
 #include "dem/neighbor.h"
 
@@ -87,17 +87,18 @@ TEST(Lanes, HelpersGiveTheScalarBitsInEveryLane) {
   EXPECT_EQ(lane_not_finite(Lane2{nan, 1.0})[1], 0);
 }
 
-// The law on two contacts at once against one at a time, over a grid of
+// A law on two contacts at once against one at a time, over a grid of
 // overlaps, velocities, spring states and displacements that covers the
 // sticking and the sliding branch, F_n < 0, and both signs of the spring.
-TEST(Lanes, ContactLawOnTwoLanesEqualsTheScalarLaw) {
+template <class Law>
+void expect_two_lanes_equal_the_scalar_law() {
   ContactParams p;
   p.kn = 1.0;
   p.kt = 0.7;
   p.eta_n = 0.9;
   p.eta_t = 0.4;
   p.mu = 0.25;
-  const LinearSpringDashpot law = LinearSpringDashpot::from(p);
+  const Law law = Law::from(p);
   const double overlaps[] = {1e-4, 0.01, 0.05};
   const double vns[] = {-0.2, 0.0, 0.03, 0.5};
   const double vts[] = {-0.1, 0.0, 0.02};
@@ -107,13 +108,14 @@ TEST(Lanes, ContactLawOnTwoLanesEqualsTheScalarLaw) {
     for (double vn : vns)
       for (double vt : vts)
         for (double xi : xis) {
-          const BasicContactKinematics<double> a{ov, vn, vt, 1e-3};
-          const BasicContactKinematics<double> b{0.5 * ov, -vn, 0.5 * vt, -2e-3};
+          const BasicContactKinematics<double> a{ov, vn, vt, 1e-3, 0.25};
+          const BasicContactKinematics<double> b{0.5 * ov, -vn, 0.5 * vt, -2e-3, 0.47};
           double xa = xi, xb = -0.5 * xi;
           const ContactForce fa = law.evaluate(a, xa);
           const ContactForce fb = law.evaluate(b, xb);
           const BasicContactKinematics<Lane2> two{Lane2{a.overlap, b.overlap}, Lane2{a.vn, b.vn},
-                                                  Lane2{a.vt, b.vt}, Lane2{a.dxi, b.dxi}};
+                                                  Lane2{a.vt, b.vt}, Lane2{a.dxi, b.dxi},
+                                                  Lane2{a.r_eff, b.r_eff}};
           Lane2 x2 = {xi, -0.5 * xi};
           const BasicContactForce<Lane2> f2 = law.evaluate(two, x2);
           EXPECT_EQ(bits(f2.fn[0]), bits(fa.fn));
@@ -132,6 +134,14 @@ TEST(Lanes, ContactLawOnTwoLanesEqualsTheScalarLaw) {
   EXPECT_GT(sliding, 10);
   EXPECT_GT(sticking, 10);
   EXPECT_GT(pulling, 5);
+}
+
+TEST(Lanes, ContactLawOnTwoLanesEqualsTheScalarLaw) {
+  expect_two_lanes_equal_the_scalar_law<LinearSpringDashpot>();
+}
+
+TEST(Lanes, HertzMindlinLawOnTwoLanesEqualsTheScalarLaw) {
+  expect_two_lanes_equal_the_scalar_law<HertzMindlinTsuji>();
 }
 
 }  // namespace

@@ -233,6 +233,32 @@ TEST(PaperScene, GoldenHashesHoldForAnyTouchSkin) {
   EXPECT_EQ(no_far.far_pair_contacts, 0);
 }
 
+// A flowing, rotating bed under the Hertz-Mindlin law: the same bits on 1
+// and 2 threads, and a fixed hash (a change means the law's arithmetic or
+// the engine's order changed; the test prints the new value).
+constexpr std::uint64_t kGoldenHashHertz = 0xcbb6956de695e580ULL;
+
+std::uint64_t hertz_flowing_hash(int threads) {
+  DynamicsParams p;
+  p.contact.law = ContactLaw::HertzMindlinTsuji;
+  p.drag_force = 6e-2;
+  p.rotation = true;
+  p.threads = threads;
+  Simulation sim(paper_scene(), p, paper_packing().state);
+  sim.run(3000);
+  EXPECT_GT(sim.intruder_x(0), 0.5);  // it moved
+  return hash_state(sim.state());
+}
+
+TEST(PaperScene, GoldenHashOfFlowingBedUnderHertzMindlinIsIndependentOfThreads) {
+  const std::uint64_t one = hertz_flowing_hash(1);
+  const std::uint64_t two = hertz_flowing_hash(2);
+  std::printf("hertz-mindlin flowing state hash after 3000 steps: 0x%016llx\n",
+              static_cast<unsigned long long>(one));
+  EXPECT_EQ(one, two);
+  EXPECT_EQ(one, kGoldenHashHertz);
+}
+
 TEST(PaperScene, DragRunResumesBitIdentically) {
   DynamicsParams p;
   p.drag_force = 2.5e-2;

@@ -3,6 +3,7 @@
 
 #include <set>
 
+#include "dem/params.h"
 #include "model/parameters.h"
 #include "pipeline/graph.h"
 #include "pipeline/manifest.h"
@@ -64,6 +65,35 @@ TEST(Manifest, KeyChangesWithADeclaredKeyAndNotWithAnUndeclaredOne) {
   EXPECT_EQ(size_key("contact:\n  mu: 0.5\n"), base);
   EXPECT_EQ(size_key("bottom:\n  mu_b: 0.1\n"), base);
   EXPECT_EQ(size_key("run:\n  threads: 2\n"), base);
+}
+
+// contact.law came after the linear law's artifacts: at its default it
+// stays out of the manifests (so the artifacts made before it keep their
+// keys), any other value enters them; and every choice is a law the engine
+// knows.
+TEST(Manifest, TheContactLawEntersTheManifestOnlyOffItsDefault) {
+  const auto task_of = [](const std::string& yaml, const std::string& stage) {
+    io::Config c = io::parse_config(yaml, "t.yaml", model::paper_schema());
+    pipeline::TaskGraph g = pipeline::TaskGraph::build(c, {stage});
+    for (const auto& t : g.tasks())
+      if (t->stage->name() == stage) return std::make_pair(t->key, t->manifest.canonical());
+    return std::make_pair(std::string(), std::string());
+  };
+  const auto linear = task_of("", "equilibrate");
+  const auto named = task_of("contact:\n  law: linear\n", "equilibrate");
+  const auto hertz = task_of("contact:\n  law: hertz_mindlin\n", "equilibrate");
+  EXPECT_EQ(named.first, linear.first);
+  EXPECT_EQ(linear.second.find("contact.law"), std::string::npos) << linear.second;
+  EXPECT_NE(hertz.first, linear.first);
+  EXPECT_NE(hertz.second.find("\"contact.law\":\"hertz_mindlin\""), std::string::npos);
+  // Upstream of the law, nothing changes.
+  EXPECT_EQ(task_of("contact:\n  law: hertz_mindlin\n", "pack").first, task_of("", "pack").first);
+  const io::ParamSpec* spec = model::paper_schema().find("contact.law");
+  ASSERT_NE(spec, nullptr);
+  for (const auto& choice : spec->choices)
+    EXPECT_EQ(dem::contact_law_name(dem::contact_law_named(choice)), choice);
+  EXPECT_THROW(io::parse_config("contact:\n  law: hooke\n", "t.yaml", model::paper_schema()),
+               io::ConfigError);
 }
 
 TEST(Manifest, DifferencesNameTheChangedKeyAndUpstream) {
