@@ -64,7 +64,7 @@ class Fig4Stage final : public FigureStage {
     const double base_seed = double(ctx.integer("pack.seed"));
     std::set<double> deltas;  // the spacing of the searches, for the figure's header
     for (const auto& n : input_names(ctx)) {
-      ParsedPoint p = parse_point_name(n);
+      ParsedPoint p = point_of(ctx, n);
       const io::ArtifactData& y = ctx.input(n);
       // A packing search on the base seed is the fig4 point itself.
       if (p.experiment == "yield_seeds" && p.get("pack.seed", base_seed) == base_seed) continue;

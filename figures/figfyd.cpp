@@ -46,7 +46,7 @@ class FigFydStage final : public FigureStage {
     };
     std::vector<Row> rows;
     for (const auto& n : input_names(ctx)) {
-      const ParsedPoint p = parse_point_name(n);
+      const ParsedPoint p = point_of(ctx, n);
       const double seed = p.get("pack.seed", base_seed);
       const bool spread = p.experiment == "yield_seeds";
       if (spread && seed == base_seed) continue;  // the yield_delta search itself

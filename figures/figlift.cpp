@@ -56,7 +56,7 @@ class FigLiftStage final : public FigureStage {
     // One point per (N, Delta, phi, F): a run in two experiments counts once.
     std::map<std::tuple<int, double, double, double>, LiftPoint> points;
     for (const auto& n : input_names(ctx)) {
-      const ParsedPoint pp = parse_point_name(n);
+      const ParsedPoint pp = point_of(ctx, n);
       const io::ArtifactData& s = ctx.input(n);
       LiftPoint p;
       p.n_intruder = static_cast<int>(pp.get("scene.N_intruder", def.n_intruder));

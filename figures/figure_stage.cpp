@@ -105,21 +105,18 @@ std::string point_name(const std::string& experiment,
   return s;
 }
 
-ParsedPoint parse_point_name(const std::string& name) {
+ParsedPoint point_of(const pipeline::StageContext& ctx, const std::string& input) {
   ParsedPoint p;
-  const auto slash = name.find('/');
-  if (slash == std::string::npos) throw std::invalid_argument("not a sweep point name: " + name);
-  p.experiment = name.substr(0, slash);
-  std::stringstream ss(name.substr(slash + 1));
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    const auto eq = item.find('=');
-    if (eq == std::string::npos) continue;
-    const std::string value = item.substr(eq + 1);
-    double v = 0.0;
-    auto r = std::from_chars(value.data(), value.data() + value.size(), v);
-    if (r.ec == std::errc() && r.ptr == value.data() + value.size())
-      p.values[item.substr(0, eq)] = v;
+  const auto slash = input.find('/');
+  if (slash == std::string::npos) throw std::invalid_argument("not a sweep point input: " + input);
+  const auto colon = input.rfind(':', slash);
+  p.experiment = input.substr(colon == std::string::npos ? 0 : colon + 1,
+                              slash - (colon == std::string::npos ? 0 : colon + 1));
+  for (const auto& [key, value] : ctx.input_point(input)) {
+    if (const auto* d = std::get_if<double>(&value))
+      p.values[key] = *d;
+    else if (const auto* i = std::get_if<std::int64_t>(&value))
+      p.values[key] = static_cast<double>(*i);
   }
   return p;
 }

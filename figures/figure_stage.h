@@ -101,7 +101,7 @@ struct SweepPoint {
 // Input name of a point of `experiment`.
 std::string point_name(const std::string& experiment,
                        const std::map<std::string, io::Value>& overrides);
-// The experiment and numeric overrides encoded in an input name.
+// The experiment of a sweep-point input and its numeric overrides.
 struct ParsedPoint {
   std::string experiment;
   std::map<std::string, double> values;
@@ -111,7 +111,11 @@ struct ParsedPoint {
     return it == values.end() ? fallback : it->second;
   }
 };
-ParsedPoint parse_point_name(const std::string& name);
+// Input `input` of ctx (named by point_name, optionally after a "stage:"
+// prefix): its experiment from the name, its coordinates from the overrides
+// the stage listed it with (StageContext::input_point), never parsed back
+// from text.
+ParsedPoint point_of(const pipeline::StageContext& ctx, const std::string& input);
 
 // Every point of the named experiments that exist in `config` and target
 // `stage` (experiments absent from the config are skipped: a config without

@@ -63,7 +63,7 @@ class FigVtStage final : public FigureStage {
     for (const auto& name : input_names(ctx)) {
       if (name.rfind("steady:", 0) != 0) continue;
       const std::string point = name.substr(7);
-      const ParsedPoint pp = parse_point_name(point);
+      const ParsedPoint pp = point_of(ctx, name);
       const io::ArtifactData& st = ctx.input(name);
       const io::ArtifactData& dr = ctx.input("drag:" + point);
       Run r;

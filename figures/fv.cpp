@@ -23,7 +23,7 @@ FvData collect_fv(const pipeline::StageContext& ctx, const std::vector<SweepPoin
   std::map<Key, std::vector<FvPoint>> groups;
   std::map<std::tuple<Key, double>, bool> seen;
   for (const auto& in : inputs) {
-    ParsedPoint p = parse_point_name(in.name);
+    ParsedPoint p = point_of(ctx, in.name);
     FvPoint pt;
     pt.n_intruder = static_cast<int>(p.get("scene.N_intruder", defaults.n_intruder));
     pt.delta = pt.n_intruder > 1 ? p.get("scene.Delta", defaults.delta) : std::nan("");

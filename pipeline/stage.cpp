@@ -14,6 +14,15 @@ StageContext::StageContext(const Stage& stage, const io::Config& config,
       threads_(threads) {
   for (const auto& k : stage.keys()) declared_.insert(k);
   for (const auto& [name, data] : inputs_) input_names_.push_back(name);
+  if (!inputs_.empty())
+    for (const StageInput& in : stage.inputs(config)) input_points_[in.name] = in.overrides;
+}
+
+const std::map<std::string, io::Value>& StageContext::input_point(const std::string& name) const {
+  auto it = input_points_.find(name);
+  if (it == input_points_.end())
+    throw std::logic_error("stage " + stage_.name() + " has no input " + name);
+  return it->second;
 }
 
 void StageContext::require(const std::string& key) const {

@@ -58,6 +58,9 @@ class StageContext {
   const std::vector<double>& real_list(const std::string& key) const;
 
   const io::ArtifactData& input(const std::string& name) const;
+  // The overrides input `name` was listed with by Stage::inputs (its sweep
+  // point: key -> value, as typed values); empty for a plain upstream.
+  const std::map<std::string, io::Value>& input_point(const std::string& name) const;
   // The names of this task's inputs, in the order Stage::inputs() listed them.
   const std::vector<std::string>& input_names() const { return input_names_; }
   void set_input_names(std::vector<std::string> names) { input_names_ = std::move(names); }
@@ -83,6 +86,7 @@ class StageContext {
   int threads_;
   std::vector<Probe> probes_;
   std::vector<std::string> input_names_;
+  std::map<std::string, std::map<std::string, io::Value>> input_points_;
   const io::ArtifactData* extend_from_ = nullptr;
 };
 

@@ -79,15 +79,24 @@ io::ArtifactData yield(double lo, double hi) {
   return d;
 }
 
-// Runs `stage` on synthetic inputs made by `make(name)` for each input name.
-pipeline::StageResult run_stage(const pipeline::Stage& stage, const io::Config& cfg,
-                                const std::function<io::ArtifactData(const std::string&)>& make,
-                                std::vector<std::string>* names = nullptr) {
+// A numeric coordinate of a sweep-point input, or `fallback`.
+double coord(const pipeline::StageInput& in, const std::string& key, double fallback) {
+  auto it = in.overrides.find(key);
+  if (it == in.overrides.end()) return fallback;
+  if (const auto* i = std::get_if<std::int64_t>(&it->second)) return static_cast<double>(*i);
+  return std::get<double>(it->second);
+}
+
+// Runs `stage` on synthetic inputs made by `make(input)` for each input.
+pipeline::StageResult run_stage(
+    const pipeline::Stage& stage, const io::Config& cfg,
+    const std::function<io::ArtifactData(const pipeline::StageInput&)>& make,
+    std::vector<std::string>* names = nullptr) {
   static std::vector<std::unique_ptr<io::ArtifactData>> keep;
   std::map<std::string, const io::ArtifactData*> inputs;
   std::vector<std::string> order;
   for (const auto& in : stage.inputs(cfg)) {
-    keep.push_back(std::make_unique<io::ArtifactData>(make(in.name)));
+    keep.push_back(std::make_unique<io::ArtifactData>(make(in)));
     inputs[in.name] = keep.back().get();
     order.push_back(in.name);
     if (names) names->push_back(in.name);
@@ -98,10 +107,9 @@ pipeline::StageResult run_stage(const pipeline::Stage& stage, const io::Config& 
   return stage.run(ctx);
 }
 
-io::ArtifactData fig2_input(const std::string& name) {
-  ParsedPoint p = parse_point_name(name);
-  const double F = p.get("drag.force", 0), Delta = p.get("scene.Delta", 20);
-  if (p.get("scene.N_intruder", 2) == 1)
+io::ArtifactData fig2_input(const pipeline::StageInput& in) {
+  const double F = coord(in, "drag.force", 0), Delta = coord(in, "scene.Delta", 20);
+  if (coord(in, "scene.N_intruder", 2) == 1)
     return F < 0.03 ? steady(F, 0.0, 0.0, "stuck") : steady(F, 0.020, 0.001, "moving");
   if (Delta == 15)
     return F < 0.03 ? steady(F, 1e-4, 5e-5, "stuck") : steady(F, 0.010, 0.001, "moving");
@@ -146,10 +154,9 @@ TEST(Figures, Fig2InputsAreEveryPointOfItsExperiments) {
   auto in = fig2_stage().inputs(cfg);
   ASSERT_EQ(in.size(), 6u);  // 2 x 2 fig2_delta + 2 fig2_single; fig2_phi absent
   for (const auto& i : in) EXPECT_EQ(i.stage, "steady");
-  ParsedPoint p = parse_point_name(in.back().name);
-  EXPECT_EQ(p.experiment, "fig2_single");
-  EXPECT_EQ(p.get("scene.N_intruder", 0), 1.0);
-  EXPECT_EQ(p.get("drag.force", 0), 0.02);
+  EXPECT_EQ(in.back().name.substr(0, in.back().name.find('/')), "fig2_single");
+  EXPECT_EQ(coord(in.back(), "scene.N_intruder", 0), 1.0);
+  EXPECT_EQ(coord(in.back(), "drag.force", 0), 0.02);
 }
 
 TEST(Figures, Fig2TableOrdersSeriesFlagsStuckAndFitsEq4) {
@@ -273,8 +280,8 @@ TEST(Figures, Fig2PngHasItsSizeIsDeterministicAndShowsTheMarkers) {
 }
 
 TEST(Figures, Fig4TableFitAndDpi) {
-  auto make = [](const std::string& name) {
-    const double mu = parse_point_name(name).get("bottom.mu_b", 0);
+  auto make = [](const pipeline::StageInput& in) {
+    const double mu = coord(in, "bottom.mu_b", 0);
     return mu == 0.2 ? yield(0.018, 0.020) : yield(0.009, 0.0105);
   };
   const io::Config cfg = config();
@@ -344,10 +351,9 @@ namespace {
 // The lift figure: the mean of the two intruders' lifts over F_drag, errors
 // added linearly; the single intruder (no lift) left out.
 TEST(Figures, LiftFigureAveragesTheOuterIntrudersAndLeavesOutOneIntruder) {
-  auto make = [](const std::string& name) {
-    io::ArtifactData d = fig2_input(name);
-    ParsedPoint p = parse_point_name(name);
-    const double F = p.get("drag.force", 0), Delta = p.get("scene.Delta", 20);
+  auto make = [](const pipeline::StageInput& in) {
+    io::ArtifactData d = fig2_input(in);
+    const double F = coord(in, "drag.force", 0), Delta = coord(in, "scene.Delta", 20);
     // Delta = 15d repulsive, 20d attractive; upper and lower differ.
     const double sign = Delta == 15 ? -1.0 : 1.0;
     d.put("lift", {sign * 0.10 * F, sign * 0.06 * F}, "k_n d", "");
@@ -383,10 +389,9 @@ namespace {
 // flagged where the steady V averages. A pair that moves at 0.01 d/t0 for
 // 400 t0 and 0.03 d/t0 after: the windows read 0.01, then 0.03.
 TEST(Figures, VtSheetAveragesTheRunInWindows) {
-  auto make = [](const std::string& name) {
-    const bool is_drag = name.rfind("drag:", 0) == 0;
-    const std::string point = name.substr(name.find(':') + 1);
-    io::ArtifactData d = fig2_input(point);
+  auto make = [](const pipeline::StageInput& in) {
+    const bool is_drag = in.name.rfind("drag:", 0) == 0;
+    io::ArtifactData d = fig2_input(in);
     if (!is_drag) {
       d.put_scalar("duration", 1000.0, "sqrt(m/k_n)", "");
       d.put_scalar("transient", 500.0, "sqrt(m/k_n)", "");
