@@ -18,19 +18,19 @@
 //   distances in chunks of pure arithmetic (vectorised) and keeps them by
 //   advancing a count rather than by branches that would mispredict; each
 //   thread builds the rows of its disks and the transpose is filled from
-//   per-thread counts (about 2.5x faster than a serial transpose after a
-//   branching scan on the paper scene, docs/performance.md).
+//   per-thread counts, which beats a serial transpose after a branching
+//   scan (docs/log/2026-12-22-design-measurements.md).
 // * Memory is O(N): grid O(N + cells), list O(pairs) = O(N).
 //
 // * Two levels. The list built from the grid (the candidate list, skin
 //   0.3 d by default) is rebuilt rarely; the pair loop runs over a contact
 //   list drawn from it by a distance test with a much smaller skin
 //   (filter_half_list), redrawn whenever a disk may have moved half that
-//   skin. In the paper's dense bed 42% of the candidate pairs are open at
-//   any time; those within 0.06 d of contact are a fifth fewer (28% of
-//   them open), which the pair loop and the gather feel, and a redraw
-//   costs a pass over the candidates with six operands per pair, a sixth
-//   of a build. Results do not change: a pair left out of the contact list
+//   skin. In a dense bed many candidate pairs are open at any time and
+//   the pairs near contact are markedly fewer, which the pair loop and
+//   the gather feel (numbers: docs/log/2026-12-22-design-measurements.md),
+//   and a redraw costs a pass over the candidates with six operands per
+//   pair, a sixth of a build. Results do not change: a pair left out of the contact list
 //   stays open until the next redraw and contributes +0.0.
 //
 // * A draw splits the contact list in the same pass (split_half_list):

@@ -55,7 +55,7 @@ constexpr bool kVectorisedLoops = false;
 // from disk to disk. On a group of lanes (Lane2, Lane4) one branch skips the
 // square root and division when every disk of the group stays stuck: the
 // selects would give zeros there. A bed at rest is stuck nearly everywhere
-// (93% of the disks of the 64k bed of bench_scaling), and its disks, in cell
+// (docs/log/2026-12-22-design-measurements.md), and its disks, in cell
 // order, stick in runs, which the predictor follows.
 template <class V>
 [[gnu::always_inline]] inline void bottom_friction_stick(V& vx, V& vy, double budget) {
