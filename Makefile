@@ -3,6 +3,7 @@
 #   make test    install missing packages, configure, build, run the whole test suite
 # Also: make build, make bench, make fuzz, make format, make clean, and
 #   make figure-references   regenerate figures/reference/ on purpose (docs/figures.md)
+#   make parameters-doc      regenerate docs/parameters.md from the schema
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
@@ -12,7 +13,7 @@ CMAKE_FLAGS ?=
 # lack AVX2). Read when the build folder is first configured.
 ARCH ?= $(shell grep -qw avx2 /proc/cpuinfo 2>/dev/null && echo x86-64-v3)
 
-.PHONY: deps configure build test bench format clean figure-references fuzz
+.PHONY: deps configure build test bench format clean figure-references parameters-doc fuzz
 .DEFAULT_GOAL := build
 
 deps:
@@ -35,6 +36,10 @@ figure-references: build
 	rm -rf $(BUILD_DIR)/ci-profile
 	GRANUDRAG_UPDATE_REFERENCES=1 ctest --test-dir $(BUILD_DIR) --output-on-failure -R 'FigureRegression'
 	@git status --short figures/reference
+
+# docs/parameters.md is `granudrag params --markdown` (a test checks it).
+parameters-doc: build
+	$(BUILD_DIR)/granudrag params --markdown > docs/parameters.md
 
 bench: build
 	./scripts/bench.sh $(BUILD_DIR)

@@ -1,15 +1,18 @@
-// The `granudrag` command: run, status, show, report (and run-task, the
-// hidden job command of `run --executor slurm`).
+// The `granudrag` command: run, status, show, report, table, export, params
+// (and run-task, the hidden job command of `run --executor slurm`).
 //
 // Exit codes: 0 success; 2 usage or configuration error (nothing ran, nothing
 // was written); 1 a task failed (its artifact was not written).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "cli/commands.h"
+#include "cli/version.h"
 #include "figures/figures.h"
 #include "io/artifact_file.h"
 #include "model/parameters.h"
@@ -25,9 +28,9 @@ using namespace granudrag;
 
 namespace {
 
-constexpr int kExitOk = 0;
-constexpr int kExitFailed = 1;
-constexpr int kExitUsage = 2;
+using cli::kExitFailed;
+using cli::kExitOk;
+using cli::kExitUsage;
 
 struct Common {
   std::string config;
@@ -56,6 +59,7 @@ int cmd_run(const Common& c, const std::vector<std::string>& targets, int jobs,
   opt.threads = threads > 0 ? threads : static_cast<int>(config.integer("run.threads"));
   opt.force.insert(force.begin(), force.end());
   opt.out_dir = c.out;
+  opt.software = cli::software_info();
   std::unique_ptr<pipeline::Executor> exec;
   if (executor.name == "slurm") {
     pipeline::SlurmOptions so;
@@ -116,6 +120,7 @@ int cmd_run_task(const Common& c, const std::vector<std::string>& targets, const
   pipeline::RunOptions opt;
   opt.threads = threads > 0 ? threads : static_cast<int>(config.integer("run.threads"));
   opt.lock_artifacts = false;  // no flock across hosts: save's rename suffices
+  opt.software = cli::software_info();
   pipeline::TaskOutcome out;
   {
     pipeline::ProgressBoard board(std::cerr, false);
@@ -136,12 +141,34 @@ int cmd_run_task(const Common& c, const std::vector<std::string>& targets, const
   }
 }
 
-int cmd_status(const Common& c, const std::vector<std::string>& targets) {
+int cmd_status(const Common& c, const std::vector<std::string>& targets, bool as_json) {
   io::Config config = io::load_config(c.config, model::paper_schema());
   pipeline::TaskGraph graph = pipeline::TaskGraph::build(config, targets);
   pipeline::ArtifactStore store(pipeline::ArtifactStore::default_root(c.cache));
   auto statuses = pipeline::graph_status(graph, store);
   int counts[4] = {0, 0, 0, 0};
+  if (as_json) {
+    nlohmann::json tasks = nlohmann::json::array();
+    for (const auto& s : statuses) {
+      ++counts[static_cast<int>(s.state)];
+      nlohmann::json t = {{"state", pipeline::state_name(s.state)},
+                          {"task", s.task->label},
+                          {"stage", s.task->stage->name()},
+                          {"key", s.task->key},
+                          {"reasons", s.reasons}};
+      if (s.state == pipeline::TaskStatus::State::Cached) t["path"] = s.path.string();
+      tasks.push_back(t);
+    }
+    nlohmann::json out = {{"cache", store.root().string()},
+                          {"tasks", tasks},
+                          {"counts",
+                           {{"cached", counts[0]},
+                            {"missing", counts[1]},
+                            {"stale", counts[2]},
+                            {"corrupt", counts[3]}}}};
+    std::cout << out.dump(2) << "\n";
+    return kExitOk;
+  }
   for (const auto& s : statuses) {
     ++counts[static_cast<int>(s.state)];
     std::cout << pipeline::state_name(s.state) << "\t" << s.task->label << "\t"
@@ -268,7 +295,10 @@ int cmd_report(const Common& c, const std::vector<std::string>& only) {
 int main(int argc, char** argv) {
   figures::register_figures();
   CLI::App app{"granudrag: drag of intruders in a 2D granular bed, from DEM to figures"};
-  app.require_subcommand(1);
+  app.require_subcommand(0, 1);
+  bool show_version = false;
+  app.add_flag("--version", show_version,
+               "print the version, git commit, compiler and engine instruction set");
   Common common;
 
   auto* run =
@@ -315,6 +345,8 @@ int main(int argc, char** argv) {
   status->add_option("config", common.config, "configuration file (YAML)")->required();
   status->add_option("--target", targets, "stage to report (repeatable; default: all)");
   status->add_option("--cache", common.cache, "cache folder (default $GRANUDRAG_CACHE or ./cache)");
+  bool status_json = false;
+  status->add_flag("--json", status_json, "machine-readable output");
 
   auto* show =
       app.add_subcommand("show", "print the manifest and headline results of one artifact");
@@ -335,6 +367,55 @@ int main(int argc, char** argv) {
                      "print only the numbers whose id starts with this (e.g. yield.F_Y; "
                      "repeatable) instead of writing the files");
 
+  auto* table = app.add_subcommand(
+      "table", "one row per cached artifact of a stage: its keys (upstream included) and results");
+  cli::TableOptions table_opt;
+  table->add_option("stage", table_opt.stage, "stage name (e.g. steady, yield, fit)")->required();
+  table->add_option("--where", table_opt.where,
+                    "keep rows where KEY=VALUE (repeatable; numbers compared by value)");
+  bool table_csv = false, table_json = false;
+  table->add_flag("--csv", table_csv, "CSV with a header row (pandas.read_csv)");
+  table->add_flag("--json", table_json, "a JSON array of objects");
+  table->add_option("--cache", table_opt.cache,
+                    "cache folder (default $GRANUDRAG_CACHE or ./cache)");
+
+  auto* exporter = app.add_subcommand(
+      "export", "write a cached artifact as a file OVITO, ASE, ParaView or meshio reads");
+  cli::ExportOptions export_opt;
+  exporter->add_option("artifact", export_opt.artifact, "artifact path, or key / key prefix")
+      ->required();
+  exporter
+      ->add_option("--format", export_opt.format,
+                   "xyz: extended XYZ of the particles; vtk: the contact network or the stress "
+                   "grids")
+      ->required()
+      ->check(CLI::IsMember({"xyz", "vtk"}));
+  exporter->add_option("--out", export_opt.out,
+                       "file to write (default <stage>-<key16>.xyz or .vtk here)");
+  exporter->add_option("--cache", export_opt.cache,
+                       "cache folder (default $GRANUDRAG_CACHE or ./cache)");
+
+  auto* params = app.add_subcommand(
+      "params", "every configuration key: type, unit, default, range, stages, description");
+  bool params_markdown = false;
+  params->add_flag("--markdown", params_markdown, "as docs/parameters.md");
+
+  // A mistyped subcommand: name the nearest one.
+  if (argc > 1 && argv[1][0] != '-') {
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+      if (!sub->get_group().empty()) names.push_back(sub->get_name());
+    if (std::find(names.begin(), names.end(), argv[1]) == names.end() &&
+        std::string(argv[1]) != "run-task") {
+      const std::string near = cli::did_you_mean(argv[1], names);
+      std::cerr << "granudrag: unknown command '" << argv[1] << "'"
+                << (near.empty() ? "" : "; did you mean '" + near + "'?") << " (commands:";
+      for (const auto& n : names) std::cerr << " " << n;
+      std::cerr << ")\n";
+      return kExitUsage;
+    }
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -345,9 +426,17 @@ int main(int argc, char** argv) {
   try {
     if (run->parsed()) return cmd_run(common, targets, jobs, force, threads, executor);
     if (run_task->parsed()) return cmd_run_task(common, targets, task_key, threads, task_force);
-    if (status->parsed()) return cmd_status(common, targets);
+    if (show_version) return cli::cmd_version(std::cout);
+    if (status->parsed()) return cmd_status(common, targets, status_json);
+    if (table->parsed()) {
+      table_opt.format = table_json ? "json" : table_csv ? "csv" : "text";
+      return cli::cmd_table(std::cout, table_opt);
+    }
+    if (exporter->parsed()) return cli::cmd_export(std::cout, export_opt);
+    if (params->parsed()) return cli::cmd_params(std::cout, params_markdown);
     if (show->parsed()) return cmd_show(common, artifact, as_json);
     if (report->parsed()) return cmd_report(common, report_only);
+    std::cerr << app.help();
   } catch (const io::ConfigError& e) {
     std::cerr << "granudrag: configuration error:\n" << e.what() << "\n";
     return kExitUsage;

@@ -146,10 +146,16 @@ TaskGraph TaskGraph::build(const io::Config& config, const std::vector<std::stri
       add_experiment(it->second);
     } else {
       std::string valid;
-      for (const Stage* st : all_stages()) valid += (valid.empty() ? "" : ", ") + st->name();
-      for (const auto& [n, e] : config.experiments()) valid += ", " + n;
-      valid += ", figures (every figure)";
-      throw UnknownTarget("unknown target '" + name + "'; targets are: " + valid);
+      std::vector<std::string> names;
+      for (const Stage* st : all_stages()) names.push_back(st->name());
+      for (const auto& [n, e] : config.experiments()) names.push_back(n);
+      names.push_back("figures");
+      for (const auto& n : names)
+        valid += (valid.empty() ? "" : ", ") + n + (n == "figures" ? " (every figure)" : "");
+      const std::string near = io::nearest_word(name, names);
+      throw UnknownTarget("unknown target '" + name + "'" +
+                          (near.empty() ? "" : "; did you mean '" + near + "'?") +
+                          " The targets are: " + valid);
     }
   }
   if (!g.preflight_problems_.empty()) throw io::ConfigError(g.preflight_problems_);

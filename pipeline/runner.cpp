@@ -207,6 +207,7 @@ TaskOutcome compute_task(const Task& t, const TaskGraph& graph, ArtifactStore& s
     prov.finished_utc = utc_now();
     prov.host = hostname();
     prov.extended_from = extended_from;
+    prov.software = options.software;
     if (!extended_from.empty()) board.log(t.label + ": continued " + extended_from.substr(0, 12));
     if (options.lock_artifacts) {
       out.path = store.save(t.manifest, t.label, std::move(result.data), prov);

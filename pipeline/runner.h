@@ -11,6 +11,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -22,15 +23,17 @@
 namespace granudrag::pipeline {
 
 struct RunOptions {
-  int jobs = 1;                 // tasks at once
-  int threads = 1;              // threads inside one task (results do not depend on it)
-  std::set<std::string> force;  // stages to recompute (with everything below them)
-  bool log_cached = true;       // print a line for every cached task
+  int jobs = 1;                   // tasks at once
+  int threads = 1;                // threads inside one task (results do not depend on it)
+  std::set<std::string> force;    // stages to recompute (with everything below them)
+  bool log_cached = true;         // print a line for every cached task
   std::filesystem::path out_dir;  // where stages' exports (figures) go; empty: none
   // Take the per-artifact flock while checking and computing a task. Off in
   // a SLURM job: flock is not reliable on a cache shared across hosts (NFS),
   // and the temp-file-and-rename of ArtifactStore::save suffices there.
   bool lock_artifacts = true;
+  // What --version prints, as key -> value, for the provenance sidecars.
+  std::map<std::string, std::string> software;
 };
 
 struct TaskOutcome {

@@ -245,6 +245,7 @@ fs::path ArtifactStore::save(const Manifest& manifest, const std::string& task_l
                          {"host", provenance.host},
                          {"task", task_label}};
   if (!provenance.extended_from.empty()) prov["extended_from"] = provenance.extended_from;
+  if (!provenance.software.empty()) prov["software"] = provenance.software;
   write_file_atomically(root_ / manifest.stage / (key + ".run.json"), prov.dump(2) + "\n");
   nlohmann::json record = {{"task", task_label}, {"key", key}, {"manifest", manifest.canonical()}};
   write_file_atomically(task_record_path(manifest.stage, task_label), record.dump(2) + "\n");
@@ -264,6 +265,9 @@ std::optional<Provenance> ArtifactStore::provenance(const std::string& stage,
     out.finished_utc = j.value("finished_utc", "");
     out.host = j.value("host", "");
     out.extended_from = j.value("extended_from", "");
+    if (j.contains("software") && j["software"].is_object())
+      for (const auto& [k, v] : j["software"].items())
+        if (v.is_string()) out.software[k] = v.get<std::string>();
     return out;
   } catch (const std::exception&) {
     return std::nullopt;

@@ -27,6 +27,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -50,6 +51,10 @@ struct Provenance {
   std::string finished_utc;
   std::string host;
   std::string extended_from;  // key of the cached shorter run this one continued ("" if none)
+  // The program that computed it (`granudrag --version`: version, git
+  // commit, dirty tree, compiler, engine ISA); in the sidecar only, never in
+  // the artifact, whose bytes must not depend on it.
+  std::map<std::string, std::string> software;
 };
 
 class ArtifactLock {

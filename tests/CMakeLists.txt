@@ -29,3 +29,9 @@ endforeach()
 add_test(NAME layering.includes
   COMMAND ${CMAKE_COMMAND} -D ROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layering.cmake)
 set_tests_properties(layering.includes PROPERTIES LABELS unit)
+
+# docs/parameters.md is generated from the schema and must match it.
+add_test(NAME cli.parameters_doc_is_current
+  COMMAND ${CMAKE_COMMAND} -D BIN=$<TARGET_FILE:granudrag> -D DOC=${PROJECT_SOURCE_DIR}/docs/parameters.md
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/params_doc.cmake)
+set_tests_properties(cli.parameters_doc_is_current PROPERTIES LABELS unit)

@@ -187,6 +187,14 @@ double resolve_time_step(const Scene& scene, const DynamicsParams& p) {
   return dt;
 }
 
+const char* engine_isa() {
+#if defined(__AVX2__)
+  return "x86-64-v3 (AVX2, vectorised loops)";
+#else
+  return "x86-64 (SSE2, two-lane loops)";
+#endif
+}
+
 std::int64_t wall_count(const Scene& scene) {
   if (!scene.walls) return 0;
   return 2 * static_cast<std::int64_t>(std::llround(scene.lx / scene.small_diameter));

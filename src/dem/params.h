@@ -169,6 +169,11 @@ double resolve_time_step(const Scene& scene, const DynamicsParams& p);
 // std::invalid_argument with the offending value and the allowed range.
 void validate_scene(const Scene& scene);
 
+// The instruction set the engine's hot loops were compiled for:
+// "x86-64-v3 (AVX2, vectorised loops)" or "x86-64 (SSE2, two-lane loops)";
+// both give the same bits.
+const char* engine_isa();
+
 // Areal packing fraction as defined in App. A: mobile disks, half of every
 // wall disk and the intruders over lx * ly, 1.
 double nominal_packing_fraction(const Scene& scene);

@@ -150,6 +150,18 @@ static std::size_t edit_distance(const std::string& a, const std::string& b) {
   return prev[b.size()];
 }
 
+std::string nearest_word(const std::string& word, const std::vector<std::string>& choices) {
+  std::string best;
+  // One edit for a word of one or two letters; two (a swapped pair, "rnu")
+  // or a third of the word for longer ones.
+  std::size_t best_d = (word.size() <= 2 ? 1 : std::max<std::size_t>(2, word.size() / 3)) + 1;
+  for (const auto& c : choices) {
+    const std::size_t d = edit_distance(word, c);
+    if (d < best_d) best = c, best_d = d;
+  }
+  return best;
+}
+
 std::string Schema::nearest_section(const std::string& section) const {
   std::string best;
   std::size_t best_d = static_cast<std::size_t>(-1);

@@ -34,6 +34,10 @@ struct ParamSpec;
 // Whether key `spec` with value v enters a manifest (false only for a key
 // with manifest_omits_default at its default); a null spec enters.
 bool enters_manifest(const ParamSpec* spec, const Value& v);
+// The closest of `choices` to `word` (case-insensitive edit distance) when
+// it is close enough to be a typo of it (one edit for a word of one or two
+// letters, else max(2, |word| / 3)); else "". For did-you-mean hints.
+std::string nearest_word(const std::string& word, const std::vector<std::string>& choices);
 const char* type_name(ValueType t);
 
 struct Range {

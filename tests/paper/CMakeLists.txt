@@ -29,3 +29,13 @@ gtest_discover_tests(granudrag_paper_tests
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS paper FIXTURES_REQUIRED ci_profile TIMEOUT 600)
+
+# The exports read back by independent readers (ASE, meshio, pandas, h5py,
+# all from Debian: scripts/install-deps.sh) against the ci profile's cache.
+add_test(NAME interop.exports_read_back_exactly
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/interop/check_exports.py
+          $<TARGET_FILE:granudrag> configs/ci.yaml ${CI_PROFILE_DIR}/cache
+          ${PROJECT_BINARY_DIR}/interop
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(interop.exports_read_back_exactly PROPERTIES
+  LABELS paper FIXTURES_REQUIRED ci_profile TIMEOUT 300)

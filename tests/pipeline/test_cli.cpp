@@ -56,6 +56,45 @@ TEST(Cli, UsageErrorsExitTwo) {
   EXPECT_TRUE(contains(r.output, "unknown target 'nope'")) << r.output;
 }
 
+// A mistyped command or target names the nearest one.
+TEST(Cli, MistypedCommandsAndTargetsSuggestTheNearest) {
+  Result cmd = sh("rnu " + kPaper);
+  EXPECT_EQ(cmd.code, 2);
+  EXPECT_TRUE(contains(cmd.output, "unknown command 'rnu'; did you mean 'run'?")) << cmd.output;
+  Result far = sh("frobnicate");
+  EXPECT_FALSE(contains(far.output, "did you mean")) << far.output;
+  TempDir dir;
+  Result target = sh("status " + kPaper + " --target stedy --cache " + dir.path.string());
+  EXPECT_EQ(target.code, 2);
+  EXPECT_TRUE(contains(target.output, "did you mean 'steady'?")) << target.output;
+  Result table = sh("table fitt --cache " + dir.path.string());
+  EXPECT_EQ(table.code, 2);
+  EXPECT_TRUE(contains(table.output, "did you mean 'fit'?")) << table.output;
+}
+
+// --version names the commit this binary was built from (and the sidecar
+// of every artifact carries the same).
+TEST(Cli, VersionNamesTheCommitCompilerAndEngine) {
+  Result r = sh("--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_TRUE(contains(r.output, "granudrag 0.")) << r.output;
+  for (const char* k : {"git_commit: ", "git_dirty: ", "compiler: GCC", "engine_isa: x86-64"})
+    EXPECT_TRUE(contains(r.output, k)) << k << "\n" << r.output;
+  FILE* git = ::popen(
+      ("git -C " + std::string(GRANUDRAG_SOURCE_DIR) + " rev-parse HEAD 2>/dev/null").c_str(), "r");
+  char head[64] = {0};
+  const bool have_git = git && std::fgets(head, sizeof head, git) != nullptr;
+  if (git) ::pclose(git);
+  // A build from a tarball says "unknown"; in a checkout, the commit
+  // checked out at build time (make test builds first; after a commit
+  // without a rebuild this fails, rightly: the binary is not HEAD's).
+  if (have_git) {
+    std::string commit(head);
+    commit.erase(commit.find_last_not_of("\n") + 1);
+    EXPECT_TRUE(contains(r.output, "git_commit: " + commit)) << r.output;
+  }
+}
+
 TEST(Cli, ConfigErrorExitsTwoAndWritesNothing) {
   TempDir dir;
   std::string cfg = (dir.path / "bad.yaml").string();
@@ -80,10 +119,41 @@ TEST(Cli, RunTwiceComputesOnceAndShowReadsTheArtifact) {
   Result status = sh("status " + kPaper + " --target size --cache " + cache);
   EXPECT_EQ(status.code, 0);
   EXPECT_TRUE(contains(status.output, "cached\tsize")) << status.output;
+  Result status_json = sh("status " + kPaper + " --target size --json --cache " + cache);
+  ASSERT_EQ(status_json.code, 0) << status_json.output;
+  const auto sj = nlohmann::json::parse(status_json.output);
+  EXPECT_EQ(sj["counts"]["cached"], 1);
+  EXPECT_EQ(sj["tasks"][0]["stage"], "size");
+  EXPECT_EQ(sj["tasks"][0]["state"], "cached");
+
+  // The table of the stage: its keys and results, filtered.
+  Result table = sh("table size --json --cache " + cache);
+  ASSERT_EQ(table.code, 0) << table.output;
+  const auto tj = nlohmann::json::parse(table.output);
+  ASSERT_EQ(tj.size(), 1u);
+  EXPECT_EQ(tj[0]["scene.phi"], 0.8);
+  EXPECT_NEAR(tj[0]["L"].get<double>(), 62.6577687, 1e-6);
+  for (const auto& [phi, rows] : {std::pair<const char*, std::size_t>{"0.80", 1u}, {"0.82", 0u}}) {
+    Result where =
+        sh("table size --json --where scene.phi=" + std::string(phi) + " --cache " + cache);
+    ASSERT_EQ(where.code, 0) << where.output;
+    EXPECT_EQ(nlohmann::json::parse(where.output).size(), rows) << where.output;
+  }
+  Result misspelt = sh("table size --where scene.ph=0.8 --cache " + cache);
+  EXPECT_EQ(misspelt.code, 2);
+  EXPECT_TRUE(contains(misspelt.output, "did you mean scene.phi?")) << misspelt.output;
+  // The provenance sidecar names the program that computed the artifact.
 
   std::string path;
   for (const auto& f : std::filesystem::directory_iterator(cache + "/size"))
     if (f.path().extension() == ".h5") path = f.path().string();
+  const fs::path sidecar = fs::path(path).replace_extension(".run.json");
+  std::ifstream sidecar_in(sidecar);
+  const std::string sidecar_text((std::istreambuf_iterator<char>(sidecar_in)),
+                                 std::istreambuf_iterator<char>());
+  const auto run = nlohmann::json::parse(sidecar_text);
+  EXPECT_TRUE(run["software"]["git_commit"].is_string()) << run.dump();
+  EXPECT_TRUE(run["software"]["engine_isa"].is_string()) << run.dump();
   Result show = sh("show " + path + " --json");
   ASSERT_EQ(show.code, 0) << show.output;
   auto j = nlohmann::json::parse(show.output);
