@@ -44,6 +44,7 @@ struct ExecutorChoice {
   int max_jobs = 0;
   std::vector<std::string> sbatch_args;
   double poll_seconds = 2.0;
+  bool dry_run = false;
 };
 
 int cmd_run(const Common& c, const std::vector<std::string>& targets, int jobs,
@@ -70,8 +71,12 @@ int cmd_run(const Common& c, const std::vector<std::string>& targets, int jobs,
     so.max_jobs = executor.max_jobs;
     so.sbatch_args = executor.sbatch_args;
     so.poll_seconds = executor.poll_seconds;
+    so.dry_run = executor.dry_run;
     exec = std::make_unique<pipeline::SlurmExecutor>(std::move(so));
   } else {
+    if (executor.dry_run)
+      throw pipeline::UnknownTarget(
+          "--dry-run is for --executor slurm (for a local run, `status` lists what would run)");
     exec = std::make_unique<pipeline::LocalExecutor>();
   }
   pipeline::RunSummary s;
@@ -86,6 +91,7 @@ int cmd_run(const Common& c, const std::vector<std::string>& targets, int jobs,
   std::cout << " (cache " << store.root().string() << ")\n";
   if (!s.exported.empty())
     std::cout << "granudrag: " << s.exported.size() << " file(s) written to " << c.out << "\n";
+  if (executor.dry_run) return s.failed == 0 ? kExitOk : kExitFailed;
   if (s.computed == 0 && s.ok()) std::cout << "granudrag: nothing to compute, all up to date\n";
   return s.ok() ? kExitOk : kExitFailed;
 }
@@ -324,6 +330,9 @@ int main(int argc, char** argv) {
   run->add_option("--sbatch-arg", executor.sbatch_args,
                   "slurm: an argument passed to sbatch as it is, e.g. --sbatch-arg=--time=2:00:00 "
                   "(repeatable)");
+  run->add_flag("--dry-run", executor.dry_run,
+                "slurm: print the sbatch command of every task that would be submitted, and "
+                "submit nothing");
   run->add_option("--poll-interval", executor.poll_seconds,
                   "slurm: seconds between squeue calls (default 2)")
       ->check(CLI::Range(0.05, 600.0));

@@ -162,7 +162,6 @@ void SlurmExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const 
   const std::size_t n = tasks.size();
   const std::set<std::size_t> forced = forced_tasks(graph, options.force);
   const fs::path cache_root = fs::absolute(store.root());
-  fs::create_directories(cache_root / "slurm");  // sbatch --output needs the folder
   auto warn = [&](const std::string& w) { board.log(w); };
 
   std::vector<Tracked> tracked(n);
@@ -175,12 +174,27 @@ void SlurmExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const 
   // seen as an artifact rather than missed by both.
   std::string queue_error;
   std::optional<std::multimap<std::string, QueuedJob>> queue;
-  for (auto failing_since = Clock::now(); !(queue = list_queue(&queue_error));) {
-    if (Clock::now() - failing_since > std::chrono::minutes(10))
-      throw std::runtime_error("squeue keeps failing: " + queue_error);
-    board.log("slurm: squeue failed (" + queue_error + "); retrying");
-    std::this_thread::sleep_for(std::chrono::seconds(5));
+  if (options_.dry_run) {
+    queue = list_queue(&queue_error);  // a dry run needs no SLURM: adopt what it sees
+    if (!queue) queue.emplace();
   }
+  for (auto failing_since = Clock::now(); !queue && !(queue = list_queue(&queue_error));) {
+    // Nothing is submitted yet, so a SLURM that is not there is an error at
+    // once (no commands) or within start_retry_seconds (no controller).
+    if (run_shell("command -v squeue && command -v sbatch").exit_code != 0)
+      throw std::runtime_error(
+          "no SLURM here: squeue or sbatch is not on PATH (run on a login node, or use "
+          "--executor local)");
+    if (std::chrono::duration<double>(Clock::now() - failing_since).count() >
+        options_.start_retry_seconds)
+      throw std::runtime_error("no SLURM controller reachable: squeue failed for " +
+                               std::to_string(static_cast<int>(options_.start_retry_seconds)) +
+                               " s: " + queue_error);
+    board.log("slurm: squeue failed (" + queue_error + "); retrying");
+    std::this_thread::sleep_for(std::chrono::seconds(2));
+  }
+  if (!options_.dry_run)
+    fs::create_directories(cache_root / "slurm");  // sbatch --output needs the folder
   int adopted = 0;
   for (const auto& t : tasks) {
     Tracked& tr = tracked[t->index];
@@ -245,7 +259,7 @@ void SlurmExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const 
   };
 
   const std::string threads = std::to_string(std::max(1, options.threads));
-  auto sbatch = [&](const Task& t, std::string* error) -> std::optional<std::string> {
+  auto sbatch_command = [&](const Task& t) {
     std::string job = "exec " + shell_quote(options_.granudrag.string()) + " run-task " +
                       shell_quote(options_.config.string()) + " --cache " +
                       shell_quote(cache_root.string()) + " --key " + t.key + " --threads " +
@@ -258,7 +272,33 @@ void SlurmExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const 
     if (!options_.partition.empty()) cmd += " --partition=" + shell_quote(options_.partition);
     for (const auto& a : options_.sbatch_args) cmd += " " + shell_quote(a);
     cmd += " --wrap=" + shell_quote(job);
-    CommandResult r = run_shell(cmd);
+    return cmd;
+  };
+  if (options_.dry_run) {
+    int would = 0;
+    std::set<std::size_t> pending;  // would be submitted, or is in the queue already
+    for (const auto& t : tasks)
+      if (tracked[t->index].phase != Phase::Settled) pending.insert(t->index);
+    for (const auto& t : tasks) {
+      if (tracked[t->index].phase != Phase::Waiting) continue;
+      std::string after;
+      for (const auto& [name, up] : t->inputs)
+        if (pending.count(up->index)) after += (after.empty() ? "" : ", ") + up->label;
+      board.log("slurm dry run: " + t->label +
+                (after.empty() ? " (inputs cached: submitted at once)"
+                               : " (submitted once " + after + " completed)"));
+      board.log("  " + sbatch_command(*t));
+      TaskOutcome out;
+      out.kind = TaskOutcome::Kind::Skipped;
+      out.message = "dry run: not submitted";
+      settle(t->index, out);
+      ++would;
+    }
+    board.log("slurm dry run: " + std::to_string(would) + " job(s) would be submitted, none was");
+    return;
+  }
+  auto sbatch = [&](const Task& t, std::string* error) -> std::optional<std::string> {
+    CommandResult r = run_shell(sbatch_command(t));
     std::string id;
     auto lines = split_lines(r.output);
     if (r.exit_code == 0 && !lines.empty()) {

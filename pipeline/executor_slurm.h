@@ -53,6 +53,14 @@ struct SlurmOptions {
   // artifact to become visible (attribute caching on NFS) before it counts
   // as failed.
   double artifact_grace_seconds = 30.0;
+  // Print the sbatch command of every task that would be submitted, in
+  // dependency order, and submit nothing (no SLURM needs to be reachable).
+  bool dry_run = false;
+  // Before anything is submitted, how long squeue may fail before the run
+  // stops with "no SLURM controller reachable" (once jobs are out, the
+  // submitter keeps retrying for 10 minutes instead). Without squeue or
+  // sbatch on PATH it stops at once.
+  double start_retry_seconds = 15.0;
 };
 
 class SlurmExecutor final : public Executor {
