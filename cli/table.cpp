@@ -5,7 +5,10 @@
 // the upstream keys of the manifests; a key kept out of the manifests at
 // its default shows that default), and its headline results with their
 // errors (the summary every stage stores). Only artifacts of the stage's
-// current version are listed; older ones are counted on stderr.
+// current version are listed; older ones are counted on stderr. Only the
+// files' root attributes are read (io::read_artifact_attributes, verified
+// like a whole read), and nothing in the cache changes: a damaged file is
+// reported and left out.
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
@@ -15,6 +18,7 @@
 #include <stdexcept>
 
 #include "cli/commands.h"
+#include "io/artifact_file.h"
 #include "io/config.h"
 #include "model/parameters.h"
 #include "pipeline/stage.h"
@@ -105,16 +109,26 @@ int cmd_table(std::ostream& out, const TableOptions& o) {
     }
 
   pipeline::ArtifactStore store(pipeline::ArtifactStore::default_root(o.cache));
+  // The root attributes of an artifact file; none (reported) when it cannot
+  // be read or fails its checksum.
+  auto attributes_of = [](const fs::path& path) {
+    try {
+      return io::read_artifact_attributes(path.string());
+    } catch (const io::ArtifactFileError& e) {
+      std::cerr << "granudrag table: " << e.what() << " (left out)\n";
+      return std::map<std::string, std::string>();
+    }
+  };
+  auto json_attribute = [](const std::map<std::string, std::string>& a, const char* name) {
+    auto it = a.find(name);
+    return it == a.end() ? nlohmann::json() : nlohmann::json::parse(it->second);
+  };
   std::map<std::string, nlohmann::json> manifests;  // key -> manifest, upstream walks
   auto manifest_of = [&](const std::string& key) -> nlohmann::json {
     if (auto it = manifests.find(key); it != manifests.end()) return it->second;
     nlohmann::json m;
-    if (auto path = store.find(key)) {
-      const std::string st = path->parent_path().filename().string();
-      if (auto data = store.load(st, key))
-        if (data->has_attribute(pipeline::kAttrManifest))
-          m = nlohmann::json::parse(data->attribute(pipeline::kAttrManifest));
-    }
+    if (auto path = store.find(key))
+      m = json_attribute(attributes_of(*path), pipeline::kAttrManifest);
     return manifests[key] = m;
   };
 
@@ -129,19 +143,16 @@ int cmd_table(std::ostream& out, const TableOptions& o) {
   std::sort(files.begin(), files.end());
   for (const fs::path& f : files) {
     const std::string key = f.stem().string();
-    auto data = store.load(
-        o.stage, key, [](const std::string& w) { std::cerr << "granudrag table: " << w << "\n"; });
-    if (!data || !data->has_attribute(pipeline::kAttrManifest)) continue;
-    const nlohmann::json m = nlohmann::json::parse(data->attribute(pipeline::kAttrManifest));
+    const std::map<std::string, std::string> attrs = attributes_of(f);
+    const nlohmann::json m = json_attribute(attrs, pipeline::kAttrManifest);
+    if (!m.is_object()) continue;
     if (m.value("version", -1) != stage->version()) {
       ++older;
       continue;
     }
     Row r;
     r.cells["key"] = key.substr(0, 16);
-    r.cells["task"] = data->has_attribute(pipeline::kAttrTask)
-                          ? data->attribute(pipeline::kAttrTask)
-                          : std::string();
+    r.cells["task"] = attrs.count(pipeline::kAttrTask) ? attrs.at(pipeline::kAttrTask) : "";
     // The params of the artifact, then its upstream chain's (a key set at
     // two different values upstream, as a figure's sweep points are, is
     // left empty: it is not one value of this row).
@@ -178,15 +189,13 @@ int cmd_table(std::ostream& out, const TableOptions& o) {
       else if (const io::ParamSpec* spec = schema.find(k))
         r.cells[k] = default_json(*spec);
     }
-    const nlohmann::json summary =
-        data->has_attribute(pipeline::kAttrSummary)
-            ? nlohmann::json::parse(data->attribute(pipeline::kAttrSummary))
-            : nlohmann::json::object();
-    for (const auto& [k, v] : summary.items())
-      if (!v.is_object() && !v.is_array()) {
-        r.cells[k] = v;
-        result_columns.insert(k);
-      }
+    const nlohmann::json summary = json_attribute(attrs, pipeline::kAttrSummary);
+    if (summary.is_object())
+      for (const auto& [k, v] : summary.items())
+        if (!v.is_object() && !v.is_array()) {
+          r.cells[k] = v;
+          result_columns.insert(k);
+        }
     bool keep = true;
     for (const auto& [k, v] : where) {
       auto it = r.cells.find(k);

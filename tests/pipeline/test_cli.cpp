@@ -21,8 +21,11 @@ struct Result {
   std::string output;
 };
 
-Result sh(const std::string& args) {
-  std::string cmd = std::string(GRANUDRAG_BINARY_DIR) + "/granudrag " + args + " 2>&1";
+// granudrag ARGS (stdout and stderr), run under `env_prefix` (e.g. "env
+// PATH=/nonexistent") when given.
+Result sh(const std::string& args, const std::string& env_prefix = "") {
+  std::string cmd = env_prefix + (env_prefix.empty() ? "" : " ") +
+                    std::string(GRANUDRAG_BINARY_DIR) + "/granudrag " + args + " 2>&1";
   FILE* p = ::popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];
@@ -103,16 +106,7 @@ TEST(Cli, VersionNamesTheCommitCompilerAndEngine) {
 TEST(Cli, SlurmDryRunAndNoSlurmFailFast) {
   TempDir dir;
   const std::string cache = (dir.path / "cache").string();
-  const std::string bin = std::string(GRANUDRAG_BINARY_DIR) + "/granudrag";
-  auto without_slurm = [&](const std::string& args) {
-    std::string cmd = "env PATH=/nonexistent " + bin + " " + args + " 2>&1";
-    FILE* p = ::popen(cmd.c_str(), "r");
-    std::string out;
-    char buf[4096];
-    while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-    const int status = ::pclose(p);
-    return Result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-  };
+  auto without_slurm = [](const std::string& args) { return sh(args, "env PATH=/nonexistent"); };
   const auto t0 = std::chrono::steady_clock::now();
   Result none = without_slurm("run " + kPaper + " --target pack --executor slurm --cache " + cache);
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
