@@ -99,6 +99,34 @@ TEST(Cli, VersionNamesTheCommitCompilerAndEngine) {
   }
 }
 
+// SLURM without SLURM: with neither squeue nor sbatch on PATH the run
+// stops at once with the reason; a dry run needs neither and prints the
+// sbatch command of every task it would submit, in dependency order,
+// submitting and writing nothing.
+TEST(Cli, SlurmDryRunAndNoSlurmFailFast) {
+  TempDir dir;
+  const std::string cache = (dir.path / "cache").string();
+  auto without_slurm = [](const std::string& args) { return sh(args, "env PATH=/nonexistent"); };
+  const auto t0 = std::chrono::steady_clock::now();
+  Result none = without_slurm("run " + kPaper + " --target pack --executor slurm --cache " + cache);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
+  EXPECT_EQ(none.code, 1);
+  EXPECT_TRUE(contains(none.output, "no SLURM here: squeue or sbatch is not on PATH"))
+      << none.output;
+  Result dry =
+      without_slurm("run " + kPaper + " --target pack --executor slurm --dry-run --cache " + cache);
+  EXPECT_EQ(dry.code, 0) << dry.output;
+  EXPECT_TRUE(contains(dry.output, "slurm dry run: size (inputs cached: submitted at once)"))
+      << dry.output;
+  EXPECT_TRUE(contains(dry.output, "slurm dry run: pack (submitted once size completed)"))
+      << dry.output;
+  EXPECT_TRUE(contains(dry.output, "sbatch --parsable --job-name=gd-")) << dry.output;
+  EXPECT_TRUE(contains(dry.output, "2 job(s) would be submitted, none was")) << dry.output;
+  EXPECT_FALSE(fs::exists(dir.path / "cache" / "size"));
+  EXPECT_FALSE(fs::exists(dir.path / "cache" / "slurm"));
+  EXPECT_EQ(sh("run " + kPaper + " --target size --dry-run --cache " + cache).code, 2);
+}
+
 TEST(Cli, ConfigErrorExitsTwoAndWritesNothing) {
   TempDir dir;
   std::string cfg = (dir.path / "bad.yaml").string();
