@@ -62,8 +62,8 @@ void study_airy_impl(const Options& o, const CacheReader& cache) {
   WallTimer tc;
   const AiryFitMatrix C = airy_fit_matrix(geo);
   const double wall_C = tc.seconds();
-  const auto& gx = st->f64("grid/x");
-  const auto& gy = st->f64("grid/y");
+  const auto& gx = st->f64("field/x");
+  const auto& gy = st->f64("field/y");
   Grid2D grid;
   grid.nx = static_cast<int>(gx.size());
   grid.ny = static_cast<int>(gy.size());

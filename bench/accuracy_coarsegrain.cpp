@@ -258,8 +258,8 @@ void study_coarsegrain_impl(const Options& o, const CacheReader& cache) {
     const auto& sy = stress->f64("field/sigma_yy_seed");
     const auto& shape = stress->dataset("field/sigma_xx_seed").shape;
     const std::size_t ns = shape.at(0), ny = shape.at(1), nx = shape.at(2);
-    const auto& gx = stress->f64("grid/x");
-    const auto& gy = stress->f64("grid/y");
+    const auto& gx = stress->f64("field/x");
+    const auto& gy = stress->f64("field/y");
     analysis::Grid2D sg;
     sg.nx = static_cast<int>(nx);
     sg.ny = static_cast<int>(ny);

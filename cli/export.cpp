@@ -14,7 +14,8 @@
 //        ParaView) from r_i to r_i - branch (so that a contact across the
 //        periodic boundary stays short) with fn, ft, overlap and sliding per
 //        line (ParaView, meshio); or the grids of a stress or fit artifact
-//        (every [y, x] field over grid/x and grid/y) as a rectilinear grid.
+//        (every field of dims [y, x] over its group's x, y) as a rectilinear grid.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -150,31 +151,42 @@ std::string write_contacts_vtk(const io::ArtifactData& a) {
   return out.str();
 }
 
+// Every [y, x] field (dims {y, x}) of `a` on one rectilinear grid: the x, y
+// coordinates of each field's group, which must be the same for all.
 std::string write_grid_vtk(const io::ArtifactData& a) {
-  const std::vector<double>& gx = a.f64("grid/x");
-  const std::vector<double>& gy = a.f64("grid/y");
+  const std::vector<double>* gx = nullptr;
+  const std::vector<double>* gy = nullptr;
+  std::vector<std::string> fields;
+  for (const auto& [name, d] : a.datasets()) {
+    if (d.kind != io::Dataset::Kind::Float64 || d.dims != std::vector<std::string>{"y", "x"})
+      continue;
+    const auto& x = a.f64(io::coordinate_name(name, "x"));
+    const auto& y = a.f64(io::coordinate_name(name, "y"));
+    if (!gx) {
+      gx = &x;
+      gy = &y;
+    } else if (x != *gx || y != *gy) {
+      throw std::invalid_argument("the [y, x] fields lie on different grids (" + name + ")");
+    }
+    fields.push_back(name);
+  }
+  if (fields.empty()) throw std::invalid_argument("no [y, x] fields (dims y, x)");
   std::ostringstream out;
   out << "# vtk DataFile Version 3.0\ngranudrag stress grids (k_n; m/d^2 for density), x and y "
          "in d relative to the intruder pair\nASCII\nDATASET RECTILINEAR_GRID\n";
-  out << "DIMENSIONS " << gx.size() << " " << gy.size() << " 1\n";
-  out << "X_COORDINATES " << gx.size() << " double\n";
-  for (double v : gx) out << num(v) << "\n";
-  out << "Y_COORDINATES " << gy.size() << " double\n";
-  for (double v : gy) out << num(v) << "\n";
+  out << "DIMENSIONS " << gx->size() << " " << gy->size() << " 1\n";
+  out << "X_COORDINATES " << gx->size() << " double\n";
+  for (double v : *gx) out << num(v) << "\n";
+  out << "Y_COORDINATES " << gy->size() << " double\n";
+  for (double v : *gy) out << num(v) << "\n";
   out << "Z_COORDINATES 1 double\n0\n";
-  out << "POINT_DATA " << gx.size() * gy.size() << "\n";
-  int fields = 0;
-  for (const auto& [name, d] : a.datasets()) {
-    if (d.kind != io::Dataset::Kind::Float64 || d.shape.size() != 2 || d.shape[0] != gy.size() ||
-        d.shape[1] != gx.size())
-      continue;
+  out << "POINT_DATA " << gx->size() * gy->size() << "\n";
+  for (const auto& name : fields) {
     std::string vtk_name = name;
     for (char& c : vtk_name)
       if (c == '/') c = '.';
-    scalars(out, vtk_name, d.f64);  // [y, x] row-major: x fastest, as VTK orders points
-    ++fields;
+    scalars(out, vtk_name, a.f64(name));  // [y, x] row-major: x fastest, as VTK orders points
   }
-  if (fields == 0) throw std::invalid_argument("no [y, x] fields over grid/x and grid/y");
   return out.str();
 }
 
@@ -198,7 +210,9 @@ int cmd_export(std::ostream& msg, const ExportOptions& o) {
     } else if (a.has("contacts/i")) {
       text = write_contacts_vtk(a);
       suffix = ".vtk";
-    } else if (a.has("grid/x") && a.has("grid/y")) {
+    } else if (std::any_of(a.datasets().begin(), a.datasets().end(), [](const auto& kv) {
+                 return kv.second.dims == std::vector<std::string>{"y", "x"};
+               })) {
       text = write_grid_vtk(a);
       suffix = ".vtk";
     } else {

@@ -62,11 +62,11 @@ std::vector<Tick> pi_ticks() {
 }
 
 ScalarField grid_field(const io::ArtifactData& a, const std::string& dataset, double scale) {
-  const auto& gx = a.f64("grid/x");
-  const auto& gy = a.f64("grid/y");
+  const auto& gx = a.f64(io::coordinate_name(dataset, "x"));
+  const auto& gy = a.f64(io::coordinate_name(dataset, "y"));
   const auto& v = a.f64(dataset);
   if (gx.empty() || gy.empty() || v.size() != gx.size() * gy.size())
-    throw std::invalid_argument("field " + dataset + " does not match grid/x, grid/y");
+    throw std::invalid_argument("field " + dataset + " does not match the x, y of its group");
   ScalarField f(int(gx.size()), int(gy.size()), gx.front(), gx.back(), gy.front(), gy.back());
   for (std::size_t k = 0; k < v.size(); ++k) f.values[k] = v[k] * scale;
   return f;

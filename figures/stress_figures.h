@@ -67,7 +67,7 @@ double stress_unit(const io::ArtifactData& stress);
 // Ticks at -pi, -pi/2, 0, pi/2, pi (labels in markup).
 std::vector<render::Tick> pi_ticks();
 
-// A [y, x] dataset of `a` on its grid/x, grid/y, multiplied by `scale`.
+// A [y, x] dataset of `a` on the x, y coordinates of its group, times `scale`.
 render::ScalarField grid_field(const io::ArtifactData& a, const std::string& dataset,
                                double scale = 1.0);
 // The symmetric part (xy + yx)/2 of the stress artifact's sigma_xy, scaled.

@@ -184,14 +184,14 @@ std::optional<io::ArtifactData> ArtifactStore::load(
   if (!fs::exists(p)) return std::nullopt;
   std::string why;
   try {
-    bool checksummed = true;
-    io::ArtifactData data = io::read_artifact_file(p.string(), &checksummed);
+    bool current = true;
+    io::ArtifactData data = io::read_artifact_file(p.string(), &current);
     why = verify(data, key);
     if (why.empty()) {
-      // A file from before the checksum block: its content checked out, so
-      // write it again with one (same content, same key). A read-only cache
-      // keeps the old file.
-      if (!checksummed) {
+      // A file in an older form (no checksum block, fixed-length strings):
+      // its content checked out, so write it again in the current form (same
+      // content, same key). A read-only cache keeps the old file.
+      if (!current) {
         fs::path tmp = p;
         tmp += unique_suffix();
         try {

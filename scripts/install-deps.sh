@@ -11,7 +11,7 @@ packages=(
   libfreetype-dev fonts-dejavu-core libbenchmark-dev hdf5-tools
   libcairo2-dev librsvg2-bin poppler-utils
   libavformat-dev libavcodec-dev libavutil-dev libswscale-dev ffmpeg
-  python3-ase python3-meshio python3-h5py python3-pandas
+  python3-ase python3-meshio python3-h5py python3-pandas python3-xarray python3-h5netcdf
 )
 # `make fuzz` (scripts/install-deps.sh --fuzz): clang with libFuzzer.
 if [ "${1:-}" = "--fuzz" ]; then

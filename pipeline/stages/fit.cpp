@@ -79,7 +79,7 @@ MeanErr mean_err(const std::vector<double>& v) {
 class FitStage final : public Stage {
  public:
   std::string name() const override { return "fit"; }
-  int version() const override { return 2; }
+  int version() const override { return 3; }
   std::string description() const override {
     return "Airy fit C X = Sigma_surf of both intruders' surface stresses (contact tractions), "
            "with "
@@ -352,8 +352,8 @@ class FitStage final : public Stage {
     const double roundtrip = (Sigma_back - M.mean.Sigma).norm() / M.mean.Sigma.norm();
 
     // Fields and amplitudes.
-    const auto& gx = st.f64("grid/x");
-    const auto& gy = st.f64("grid/y");
+    const auto& gx = st.f64("field/x");
+    const auto& gy = st.f64("field/y");
     Grid2D grid;
     grid.nx = static_cast<int>(gx.size());
     grid.ny = static_cast<int>(gy.size());
@@ -461,14 +461,23 @@ class FitStage final : public Stage {
           "rms of (order-8 series - node values) over rms of the node values, rr, rt, tt, upper "
           "intruder");
     const std::vector<std::uint64_t> gs = {ny, nx};
-    d.put("grid/x", gx, "d", "node x (as in the stress artifact)");
-    d.put("grid/y", gy, "d", "node y");
+    // Each grid group (airy/, two_term/) reads as a netCDF/xarray dataset
+    // with its own x, y coordinates (those of the stress artifact's field/).
+    for (const char* g : {"airy/", "two_term/"}) {
+      d.put(std::string(g) + "x", gx, "d", "node x (as in the stress artifact)");
+      d.put(std::string(g) + "y", gy, "d", "node y");
+      d.set_dims(std::string(g) + "x", {"x"});
+      d.set_dims(std::string(g) + "y", {"y"});
+    }
     d.put("airy/sigma_xx", full.xx, "k_n", "sigma_xx of X [y, x] (NaN inside the intruders)", gs);
     d.put("airy/sigma_xy", full.xy, "k_n", "sigma_xy of X [y, x]", gs);
     d.put("airy/sigma_yy", full.yy, "k_n", "sigma_yy of X [y, x]", gs);
     d.put("two_term/sigma_xx", simple.xx, "k_n", "sigma_xx of the two-term function [y, x]", gs);
     d.put("two_term/sigma_xy", simple.xy, "k_n", "sigma_xy of the two-term function [y, x]", gs);
     d.put("two_term/sigma_yy", simple.yy, "k_n", "sigma_yy of the two-term function [y, x]", gs);
+    for (const char* f : {"airy/sigma_xx", "airy/sigma_xy", "airy/sigma_yy", "two_term/sigma_xx",
+                          "two_term/sigma_xy", "two_term/sigma_yy"})
+      d.set_dims(f, {"y", "x"});
     std::vector<std::int64_t> region_code(ng, 0);
     for (std::size_t k = 0; k < ng; ++k) region_code[k] = side[0][k] ? 1 : side[1][k] ? 2 : 0;
     d.put_int("region", region_code, "1",

@@ -126,7 +126,7 @@ struct SeedStatus {
 class StressStage final : public Stage {
  public:
   std::string name() const override { return "stress"; }
-  int version() const override { return 2; }
+  int version() const override { return 3; }
   std::string description() const override {
     return "coarse-grained stress fields of a bed at rest and the intruder surface stresses "
            "(tractions "
@@ -439,8 +439,19 @@ class StressStage final : public Stage {
     std::vector<double> gx(nx), gy(ny);
     for (int i = 0; i < grid.nx; ++i) gx[i] = grid.x(i);
     for (int j = 0; j < grid.ny; ++j) gy[j] = grid.y(j);
-    d.put("grid/x", gx, "d", "node x, relative to the intruder centres (x = 0)");
-    d.put("grid/y", gy, "d", "node y (intruder centres at -+Delta/2)");
+    // The grid group reads as a netCDF/xarray dataset: the fields carry the
+    // dimensions (y, x) or (seed, y, x), and x, y, seed are its coordinates.
+    d.put("field/x", gx, "d", "node x, relative to the intruder centres (x = 0)");
+    d.put("field/y", gy, "d", "node y (intruder centres at -+Delta/2)");
+    d.set_dims("field/x", {"x"});
+    d.set_dims("field/y", {"y"});
+    {
+      std::vector<std::int64_t> static_seeds;
+      for (const auto& q : status)
+        if (q.is_static) static_seeds.push_back(q.pack_seed);
+      d.put_int("field/seed", static_seeds, "1", "pack.seed of each static seed averaged");
+      d.set_dims("field/seed", {"seed"});
+    }
 
     // Mean and standard error over the static seeds of a per-seed quantity.
     auto stats = [&](auto get, std::size_t len, std::vector<double>& all, std::vector<double>& mean,
@@ -471,6 +482,11 @@ class StressStage final : public Stage {
       d.put(name, mean, unit, what + ", mean over the static seeds", shape);
       d.put(name + "_err", err, unit, what + ", standard error over the static seeds", shape);
       d.put(name + "_seed", all, unit, what + ", per static seed [seed, ...]", seed_shape);
+      if (name.rfind("field/", 0) == 0) {
+        d.set_dims(name, {"y", "x"});
+        d.set_dims(name + "_err", {"y", "x"});
+        d.set_dims(name + "_seed", {"seed", "y", "x"});
+      }
       return mean;
     };
 

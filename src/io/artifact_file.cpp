@@ -3,6 +3,7 @@
 
 #include <fcntl.h>
 #include <hdf5.h>
+#include <hdf5_hl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 
@@ -92,6 +93,25 @@ void ArtifactData::put_scalar_int(const std::string& name, std::int64_t value,
   datasets_[name] = std::move(d);
 }
 
+void ArtifactData::set_dims(const std::string& name, std::vector<std::string> dims) {
+  auto it = datasets_.find(name);
+  if (it == datasets_.end())
+    throw std::invalid_argument("artifact dataset " + name + ": set_dims before put");
+  if (dims.size() != it->second.shape.size())
+    throw std::invalid_argument("artifact dataset " + name + ": " + std::to_string(dims.size()) +
+                                " dimension names for rank " +
+                                std::to_string(it->second.shape.size()));
+  for (const auto& d : dims)
+    if (d.empty() || d.find('/') != std::string::npos)
+      throw std::invalid_argument("artifact dataset " + name + ": bad dimension name '" + d + "'");
+  it->second.dims = std::move(dims);
+}
+
+std::string coordinate_name(const std::string& name, const std::string& dim) {
+  const auto slash = name.rfind('/');
+  return (slash == std::string::npos ? "" : name.substr(0, slash + 1)) + dim;
+}
+
 const Dataset& ArtifactData::dataset(const std::string& name) const {
   auto it = datasets_.find(name);
   if (it == datasets_.end()) throw std::out_of_range("artifact has no dataset '" + name + "'");
@@ -154,6 +174,13 @@ std::string ArtifactData::content_hash(const std::string& excluded_attribute) co
     h.update_field(shape);
     h.update_field(d.unit);
     h.update_field(d.description);
+    // Dimension names only where set, so content without them hashes as it
+    // did before they existed.
+    if (!d.dims.empty()) {
+      std::string dims = "dims:";
+      for (const auto& n : d.dims) dims += n + ",";
+      h.update_field(dims);
+    }
     // Values as their little-endian IEEE/two's-complement bytes (x86-64).
     if (d.kind == Dataset::Kind::Float64)
       h.update_field(std::string_view(reinterpret_cast<const char*>(d.f64.data()),
@@ -204,24 +231,53 @@ void fail_if(bool bad, const std::string& what) {
   if (bad) throw ArtifactFileError(what);
 }
 
-void write_string_attribute(hid_t obj, const std::string& name, const std::string& value) {
-  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(type, value.empty() ? 1 : value.size());
-  H5Tset_strpad(type, H5T_STR_NULLPAD);
+// A variable-length UTF-8 string, as netCDF-4 and h5py write text (h5py
+// reads it as str, where a fixed-length one comes back as bytes).
+hid_t utf8_string_type() {
+  hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, H5T_VARIABLE);
   H5Tset_cset(type, H5T_CSET_UTF8);
+  return type;
+}
+
+std::atomic<bool> fixed_length_strings{false};
+
+void write_string_attribute(hid_t obj, const std::string& name, const std::string& value) {
+  if (fixed_length_strings) {  // the older form, for tests of reading it
+    Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(type, value.empty() ? 1 : value.size());
+    H5Tset_strpad(type, H5T_STR_NULLPAD);
+    H5Tset_cset(type, H5T_CSET_UTF8);
+    Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+    Handle attr(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    std::string buf = value.empty() ? std::string(1, '\0') : value;
+    fail_if(attr < 0 || H5Awrite(attr, type, buf.data()) < 0, "cannot write attribute " + name);
+    return;
+  }
+  Handle type(utf8_string_type(), H5Tclose);
   Handle space(H5Screate(H5S_SCALAR), H5Sclose);
   Handle attr(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
   fail_if(attr < 0, "cannot create attribute " + name);
-  const char* data = value.empty() ? "" : value.data();
-  std::string buf(value.empty() ? 1 : value.size(), '\0');
-  std::memcpy(buf.data(), data, value.size());
-  fail_if(H5Awrite(attr, type, buf.data()) < 0, "cannot write attribute " + name);
+  const char* data = value.c_str();
+  fail_if(H5Awrite(attr, type, &data) < 0, "cannot write attribute " + name);
 }
 
-std::string read_string_attribute(hid_t attr) {
+// Reads a string attribute, variable-length or (older files) fixed-length;
+// `fixed` (if given) is set when it is fixed-length.
+std::string read_string_attribute(hid_t attr, bool* fixed = nullptr) {
   Handle type(H5Aget_type(attr), H5Tclose);
   fail_if(type < 0 || H5Tget_class(type) != H5T_STRING, "attribute is not a string");
-  fail_if(H5Tis_variable_str(type) > 0, "variable-length string attributes are not used here");
+  if (H5Tis_variable_str(type) > 0) {
+    Handle space(H5Aget_space(attr), H5Sclose);
+    fail_if(H5Sget_simple_extent_npoints(space) != 1, "string attribute is not a scalar");
+    Handle mem(utf8_string_type(), H5Tclose);
+    char* data = nullptr;
+    fail_if(H5Aread(attr, mem, &data) < 0, "cannot read attribute");
+    std::string out = data ? data : "";
+    H5free_memory(data);
+    return out;
+  }
+  if (fixed) *fixed = true;
   std::size_t n = H5Tget_size(type);
   std::string buf(n, '\0');
   Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
@@ -234,7 +290,7 @@ std::string read_string_attribute(hid_t attr) {
   return buf;
 }
 
-std::map<std::string, std::string> read_all_string_attributes(hid_t obj) {
+std::map<std::string, std::string> read_all_string_attributes(hid_t obj, bool* fixed) {
   std::map<std::string, std::string> out;
   H5O_info_t info;
   fail_if(H5Oget_info2(obj, &info, H5O_INFO_NUM_ATTRS) < 0, "cannot inspect object");
@@ -245,15 +301,100 @@ std::map<std::string, std::string> read_all_string_attributes(hid_t obj) {
     ssize_t len = H5Aget_name(attr, 0, nullptr);
     std::string name(static_cast<std::size_t>(len), '\0');
     H5Aget_name(attr, static_cast<std::size_t>(len) + 1, name.data());
-    out[name] = read_string_attribute(attr);
+    out[name] = read_string_attribute(attr, fixed);
   }
   return out;
+}
+
+// A dataset's own attributes: its unit and description (the dimension-scale
+// attributes HDF5 keeps beside them are read through H5DS).
+std::string read_named_string_attribute(hid_t ds, const char* name, bool* fixed) {
+  const htri_t exists = H5Aexists(ds, name);
+  fail_if(exists < 0, std::string("cannot inspect attribute ") + name);
+  if (exists == 0) return "";
+  Handle attr(H5Aopen(ds, name, H5P_DEFAULT), H5Aclose);
+  fail_if(attr < 0, std::string("cannot open attribute ") + name);
+  return read_string_attribute(attr, fixed);
+}
+
+std::string leaf_name(const std::string& path) {
+  const auto slash = path.rfind('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+herr_t scale_name_of(hid_t, unsigned, hid_t scale, void* op) {
+  auto* out = static_cast<std::string*>(op);
+  const ssize_t len = H5Iget_name(scale, nullptr, 0);
+  if (len <= 0) return -1;
+  std::string name(static_cast<std::size_t>(len), '\0');
+  H5Iget_name(scale, name.data(), static_cast<std::size_t>(len) + 1);
+  *out = leaf_name(name);
+  return 1;  // the first scale of the axis names it
+}
+
+// The dimension names of `ds` ({} where it has none): its own leaf name for
+// a coordinate (a dimension scale), else the scales attached to its axes.
+std::vector<std::string> read_dims(hid_t ds, const std::string& name, int rank) {
+  const htri_t is_scale = H5DSis_scale(ds);
+  fail_if(is_scale < 0, "cannot inspect dataset " + name);
+  if (is_scale > 0) {
+    fail_if(rank != 1, "dimension scale " + name + " is not 1-D");
+    return {leaf_name(name)};
+  }
+  std::vector<std::string> dims;
+  for (int axis = 0; axis < rank; ++axis) {
+    const int n = H5DSget_num_scales(ds, static_cast<unsigned>(axis));
+    if (n <= 0) continue;
+    std::string dim;
+    int idx = 0;
+    fail_if(H5DSiterate_scales(ds, static_cast<unsigned>(axis), &idx, scale_name_of, &dim) < 0 ||
+                dim.empty(),
+            "cannot read the dimension scales of " + name);
+    dims.push_back(dim);
+  }
+  fail_if(!dims.empty() && dims.size() != static_cast<std::size_t>(rank),
+          "dataset " + name + " has dimension scales on some axes only");
+  return dims;
+}
+
+// Makes every coordinate a dimension scale and attaches it to the axes that
+// name it, after checking that the dimension names hold together.
+void write_dimension_scales(hid_t file, const ArtifactData& data) {
+  for (const auto& [name, d] : data.datasets()) {
+    if (d.dims.empty()) continue;
+    const std::string leaf = leaf_name(name);
+    if (d.dims.size() == 1 && d.dims[0] == leaf) {
+      Handle ds(H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose);
+      fail_if(ds < 0 || H5DSset_scale(ds, leaf.c_str()) < 0,
+              "cannot make " + name + " a dimension scale");
+    }
+  }
+  for (const auto& [name, d] : data.datasets()) {
+    if (d.dims.empty()) continue;
+    if (d.dims.size() == 1 && d.dims[0] == leaf_name(name)) continue;
+    Handle ds(H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose);
+    fail_if(ds < 0, "cannot open dataset " + name);
+    for (std::size_t axis = 0; axis < d.dims.size(); ++axis) {
+      const std::string coord = coordinate_name(name, d.dims[axis]);
+      const bool ok = data.has(coord) && data.dataset(coord).dims.size() == 1 &&
+                      data.dataset(coord).dims[0] == d.dims[axis] &&
+                      data.dataset(coord).shape.size() == 1 &&
+                      data.dataset(coord).shape[0] == d.shape[axis];
+      fail_if(!ok, "dataset " + name + ": dimension '" + d.dims[axis] +
+                       "' needs the coordinate " + coord + " (1-D, " +
+                       std::to_string(d.shape[axis]) + " values, dims {" + d.dims[axis] + "})");
+      Handle scale(H5Dopen2(file, coord.c_str(), H5P_DEFAULT), H5Dclose);
+      fail_if(scale < 0 || H5DSattach_scale(ds, scale, static_cast<unsigned>(axis)) < 0,
+              "cannot attach " + coord + " to " + name);
+    }
+  }
 }
 
 struct VisitState {
   ArtifactData* data;
   std::string error;
   std::size_t file_bytes = 0;  // no dataset of a contiguous, uncompressed file is larger
+  bool fixed_strings = false;  // an older file's form seen (fixed-length strings, "unit")
 };
 
 herr_t visit_object(hid_t root, const char* name, const H5O_info_t* info, void* op) {
@@ -277,7 +418,16 @@ herr_t visit_object(hid_t root, const char* name, const H5O_info_t* info, void* 
     const std::size_t element = H5Tget_size(type);
     fail_if(element == 0 || n > st->file_bytes / element,
             std::string("dataset ") + name + " claims more bytes than the file holds");
-    auto attrs = read_all_string_attributes(ds);
+    std::map<std::string, std::string> attrs;
+    // "units", as CF and xarray name it; older files called it "unit".
+    if (H5Aexists(ds, "units") > 0) {
+      attrs["unit"] = read_named_string_attribute(ds, "units", &st->fixed_strings);
+    } else {
+      attrs["unit"] = read_named_string_attribute(ds, "unit", &st->fixed_strings);
+      st->fixed_strings = true;
+    }
+    attrs["description"] = read_named_string_attribute(ds, "description", &st->fixed_strings);
+    std::vector<std::string> dim_names = read_dims(ds, name, rank);
     std::vector<std::uint64_t> shape(dims.begin(), dims.end());
     bool scalar = rank == 0;
     if (H5Tget_class(type) == H5T_FLOAT) {
@@ -305,6 +455,7 @@ herr_t visit_object(hid_t root, const char* name, const H5O_info_t* info, void* 
     } else {
       fail_if(true, std::string("dataset of unsupported type: ") + name);
     }
+    if (!dim_names.empty()) st->data->set_dims(name, std::move(dim_names));
   } catch (const std::exception& e) {
     st->error = e.what();
     return -1;
@@ -469,9 +620,10 @@ std::vector<std::uint8_t> artifact_file_bytes(const ArtifactData& data) {
       if (d.size() > 0)
         fail_if(H5Dwrite(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0,
                 "cannot write dataset " + name);
-      write_string_attribute(ds, "unit", d.unit);
+      write_string_attribute(ds, fixed_length_strings ? "unit" : "units", d.unit);
       write_string_attribute(ds, "description", d.description);
     }
+    write_dimension_scales(file, data);
     for (const auto& [name, value] : data.attributes()) write_string_attribute(file, name, value);
     fail_if(H5Fflush(file, H5F_SCOPE_GLOBAL) < 0, "cannot flush the HDF5 image");
     const ssize_t size = H5Fget_file_image(file, nullptr, 0);
@@ -487,6 +639,8 @@ std::vector<std::uint8_t> artifact_file_bytes(const ArtifactData& data) {
   std::memcpy(image.data(), header.data(), kUserBlock);
   return image;
 }
+
+void set_fixed_length_strings_for_testing(bool fixed) { fixed_length_strings = fixed; }
 
 void set_file_writer_for_testing(FileWriter writer) {
   file_writer() = writer ? std::move(writer) : [](int fd, const void* data, std::size_t n) {
@@ -521,17 +675,21 @@ namespace {
 
 // Parses the HDF5 part of `bytes`; the caller holds hdf5_mutex().
 ArtifactData parse_locked(const std::vector<std::uint8_t>& bytes, bool with_header,
-                          const std::string& what, bool attributes_only) {
+                          const std::string& what, bool attributes_only,
+                          bool* fixed_strings = nullptr) {
   silence_hdf5();
   ArtifactData data;
   Handle fapl(memory_fapl(&bytes, with_header), H5Pclose);
   Handle file(H5Fopen(image_name().c_str(), H5F_ACC_RDONLY, fapl), H5Fclose);
   fail_if(file < 0, "cannot open " + what + " as HDF5 (truncated or not an artifact)");
-  for (const auto& [k, v] : read_all_string_attributes(file)) data.set_attribute(k, v);
+  bool fixed = false;
+  for (const auto& [k, v] : read_all_string_attributes(file, &fixed)) data.set_attribute(k, v);
+  if (fixed_strings) *fixed_strings = fixed;
   if (attributes_only) return data;
   VisitState st{&data, {}, bytes.size()};
   herr_t rc = H5Ovisit2(file, H5_INDEX_NAME, H5_ITER_INC, visit_object, &st, H5O_INFO_BASIC);
   fail_if(rc < 0, what + ": " + (st.error.empty() ? "cannot walk the file" : st.error));
+  if (fixed_strings) *fixed_strings = fixed || st.fixed_strings;
   return data;
 }
 
@@ -574,23 +732,25 @@ void parse_in_child_first(const std::vector<std::uint8_t>& bytes, const std::str
 }
 
 ArtifactData parse_checked(const std::vector<std::uint8_t>& bytes, const std::string& what,
-                           bool* verified, bool attributes_only) {
+                           bool* current, bool attributes_only) {
   const bool checked = verify_header(bytes, what);
-  if (verified) *verified = checked;
   std::lock_guard<std::mutex> lock(hdf5_mutex());
   if (!checked) parse_in_child_first(bytes, what, attributes_only);
-  return parse_locked(bytes, checked, what, attributes_only);
+  bool fixed_strings = false;
+  ArtifactData data = parse_locked(bytes, checked, what, attributes_only, &fixed_strings);
+  if (current) *current = checked && !fixed_strings;
+  return data;
 }
 
 }  // namespace
 
 ArtifactData parse_artifact_bytes(const std::vector<std::uint8_t>& bytes, const std::string& what,
-                                  bool* verified) {
-  return parse_checked(bytes, what, verified, false);
+                                  bool* current) {
+  return parse_checked(bytes, what, current, false);
 }
 
-ArtifactData read_artifact_file(const std::string& path, bool* verified) {
-  return parse_checked(read_whole_file(path), path, verified, false);
+ArtifactData read_artifact_file(const std::string& path, bool* current) {
+  return parse_checked(read_whole_file(path), path, current, false);
 }
 
 std::map<std::string, std::string> read_artifact_attributes(const std::string& path) {

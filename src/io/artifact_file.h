@@ -5,6 +5,16 @@
 // summary, ...). Names may contain '/' to place arrays in HDF5 groups, so
 // h5py/h5dump users see an ordinary self-describing file.
 //
+// The file follows the netCDF-4 conventions where they cost nothing, so that
+// `xarray.open_dataset(path, engine="h5netcdf", group=...)` opens a grid with
+// its coordinates: strings are variable-length UTF-8, each array's unit is
+// its attribute "units" (CF's name, which xarray's plots label axes with),
+// and an array may name
+// its dimensions (`set_dims`). A dimension names a 1-D coordinate array of
+// the same group (the array `field/x` is the dimension `x` of `field/...`);
+// the writer makes it an HDF5 dimension scale and attaches it to every array
+// of the group that uses it.
+//
 // Files are written so that equal content gives equal bytes: contiguous
 // layout, no compression, object timestamps off, objects created in sorted
 // name order. `content_hash` digests the content (names, types, shapes,
@@ -47,6 +57,7 @@ struct Dataset {
   std::vector<std::uint64_t> shape;  // row-major; {} = scalar
   std::string unit;                  // e.g. "d", "sqrt(m/k_n)", "1"
   std::string description;
+  std::vector<std::string> dims;     // one name per axis, or {} (see set_dims)
   std::size_t size() const {
     return kind == Kind::Float64 ? f64.size() : kind == Kind::Int64 ? i64.size() : bytes.size();
   }
@@ -65,6 +76,11 @@ class ArtifactData {
                   const std::string& description);
   void put_scalar_int(const std::string& name, std::int64_t value, const std::string& unit,
                       const std::string& description);
+
+  // Names the dimensions of dataset `name` (one per axis). Each must be the
+  // leaf name of a 1-D dataset of the same group, of that axis's length,
+  // whose own dims are {its leaf name} (a coordinate); checked on writing.
+  void set_dims(const std::string& name, std::vector<std::string> dims);
 
   bool has(const std::string& name) const { return datasets_.count(name) != 0; }
   const Dataset& dataset(const std::string& name) const;
@@ -90,6 +106,10 @@ class ArtifactData {
   std::map<std::string, std::string> attributes_;
 };
 
+// The coordinate array of dimension `dim` of dataset `name`: the array of
+// that leaf name in the same group ("field/sigma_xx", "x" -> "field/x").
+std::string coordinate_name(const std::string& name, const std::string& dim);
+
 class ArtifactFileError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -106,14 +126,18 @@ void write_artifact_file(const std::string& path, const ArtifactData& data);
 // inject a failing disk (errno set, -1 returned); null restores ::write.
 using FileWriter = std::function<ssize_t(int fd, const void* data, std::size_t n)>;
 void set_file_writer_for_testing(FileWriter writer);
+// Tests only: write string attributes in the older form (fixed-length, "unit"), to
+// check that such files are read and rewritten.
+void set_fixed_length_strings_for_testing(bool fixed);
 // Reads a whole artifact; throws ArtifactFileError when the file cannot be
 // read, fails its checksum, or cannot be parsed as one (truncated, not HDF5,
-// wrong types). `verified` (if given) is set to false for a file without the
-// checksum block (written by an older version; parsed unverified).
-ArtifactData read_artifact_file(const std::string& path, bool* verified = nullptr);
+// wrong types). `current` (if given) is set to false for a file in an older
+// form: without the checksum block (parsed unverified), with fixed-length
+// strings or with "unit" for "units". Its content is the same; the store writes it again.
+ArtifactData read_artifact_file(const std::string& path, bool* current = nullptr);
 // The same from bytes already in memory (`what` names them in errors).
 ArtifactData parse_artifact_bytes(const std::vector<std::uint8_t>& bytes, const std::string& what,
-                                  bool* verified = nullptr);
+                                  bool* current = nullptr);
 // Reads only the root string attributes (for status and listings); the
 // file is verified as by read_artifact_file.
 std::map<std::string, std::string> read_artifact_attributes(const std::string& path);

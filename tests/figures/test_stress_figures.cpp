@@ -98,8 +98,8 @@ io::ArtifactData stress_artifact() {
   d.put("surface/upper/x", x, "d", "");
   d.put("surface/upper/y", y, "d", "");
   d.put("surface/upper/yy", yy, "k_n", "");
-  d.put("grid/x", grid_x(), "d", "");
-  d.put("grid/y", grid_y(), "d", "");
+  d.put("field/x", grid_x(), "d", "");
+  d.put("field/y", grid_y(), "d", "");
   d.put("field/sigma_xx", field([](double x, double) { return 0.01 * x; }), "k_n", "");
   // Symmetric part (xy + yx)/2 = 0.01 x.
   d.put("field/sigma_xy", field([](double x, double) { return 0.02 * x; }), "k_n", "");
@@ -137,8 +137,10 @@ io::ArtifactData fit_artifact() {
   }
   d.put("X", X, "k_n d", "");
   d.put("X_err", E, "k_n d", "");
-  d.put("grid/x", grid_x(), "d", "");
-  d.put("grid/y", grid_y(), "d", "");
+  for (const char* g : {"airy/", "two_term/"}) {
+    d.put(std::string(g) + "x", grid_x(), "d", "");
+    d.put(std::string(g) + "y", grid_y(), "d", "");
+  }
   auto outside = [](double x, double y, double v) {
     return std::hypot(x, y - 0.5 * kDelta) < 0.5 * kD || std::hypot(x, y + 0.5 * kDelta) < 0.5 * kD
                ? std::nan("")

@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """Reads granudrag's exports back with independent readers and compares them
 with the artifacts, read with h5py: extended XYZ with ASE, VTK with meshio,
-`granudrag table --csv` with pandas. Every comparison is exact (the exports
-print round-trip digits), NaN equal to NaN.
+`granudrag table --csv` with pandas, and the artifacts' grids themselves with
+xarray's h5netcdf engine (the netCDF-4 dimension scales). Every comparison is
+exact (the exports print round-trip digits), NaN equal to NaN.
 
 usage: check_exports.py GRANUDRAG CONFIG CACHE WORKDIR
 """
@@ -16,6 +17,7 @@ import h5py
 import meshio
 import numpy as np
 import pandas as pd
+import xarray as xr
 
 granudrag, config, cache, work = sys.argv[1:5]
 os.makedirs(work, exist_ok=True)
@@ -111,13 +113,40 @@ for stage, fields in (("stress", ("field/sigma_xx", "field/sigma_xy", "field/sig
     t = cached[stage][0]
     mesh = meshio.read(export(t, "vtk"))
     with h5py.File(t["path"], "r") as h5:
-        gx, gy = h5["grid/x"][()], h5["grid/y"][()]
+        group = fields[0].split("/")[0]
+        gx, gy = h5[group + "/x"][()], h5[group + "/y"][()]
         X, Y = np.meshgrid(gx, gy)  # [y, x]: x fastest, as VTK orders points
         check(same(mesh.points[:, 0], X.ravel()) and same(mesh.points[:, 1], Y.ravel()),
               f"vtk {stage}: the grid nodes")
         for f in fields:
             check(same(mesh.point_data[f.replace("/", ".")], h5[f][()].ravel()),
                   f"vtk {stage}: {f}")
+
+# --- the grids opened by xarray (h5netcdf) with their coordinates and units
+for stage, group, fields in (("stress", "field", ("sigma_xx", "sigma_xy", "sigma_yx", "sigma_yy",
+                                                  "density")),
+                             ("fit", "airy", ("sigma_xx", "sigma_xy", "sigma_yy")),
+                             ("fit", "two_term", ("sigma_xx", "sigma_xy", "sigma_yy"))):
+    t = cached[stage][0]
+    with xr.open_dataset(t["path"], engine="h5netcdf", group=group) as ds, \
+            h5py.File(t["path"], "r") as h5:
+        check(same(ds["x"], h5[group + "/x"][()]) and same(ds["y"], h5[group + "/y"][()]),
+              f"xarray {stage}/{group}: the coordinates x, y")
+        for f in fields:
+            v = ds[f]
+            check(v.dims == ("y", "x") and same(v, h5[f"{group}/{f}"][()]),
+                  f"xarray {stage}/{group}: {f} (y, x)")
+            check(v.attrs.get("units") == h5[f"{group}/{f}"].attrs["units"] and
+                  isinstance(v.attrs.get("description"), str),
+                  f"xarray {stage}/{group}: {f} units and description as text")
+        if stage == "stress":
+            v = ds["sigma_xx_seed"]
+            check(v.dims == ("seed", "y", "x") and len(ds["seed"]) == v.shape[0] and
+                  same(v.mean("seed"), ds["sigma_xx"]),
+                  "xarray stress: the per-seed fields over the seed coordinate average to the mean")
+    with xr.open_dataset(t["path"], engine="h5netcdf", phony_dims="sort") as root:
+        check(isinstance(root.attrs.get("granudrag_manifest"), str),
+              f"xarray {stage}: the root attributes read as text")
 
 # --- the table of a stage, with pandas
 table = os.path.join(work, "steady.csv")

@@ -93,3 +93,61 @@ TEST(ArtifactFile, ByteArraysRoundTripAndEnterTheHash) {
   EXPECT_NE(r.content_hash(""), d.content_hash(""));
   std::filesystem::remove(p);
 }
+
+// The netCDF-4 conventions xarray's h5netcdf engine reads: dimension names
+// survive the round trip and enter the content hash; a coordinate that does
+// not match its axis is refused when writing.
+TEST(ArtifactFile, DimensionNamesRoundTripAsDimensionScales) {
+  auto dir = std::filesystem::temp_directory_path();
+  std::string p = (dir / ("gd-dims-" + std::to_string(::getpid()) + ".h5")).string();
+  ArtifactData d = sample();
+  d.put("grid/x", {0.0, 1.0, 2.0}, "d", "x");
+  d.put("grid/y", {-1.0, 1.0}, "d", "y");
+  d.put("grid/f", {1, 2, 3, 4, 5, 6}, "k_n", "f [y, x]", {2, 3});
+  d.set_dims("grid/x", {"x"});
+  d.set_dims("grid/y", {"y"});
+  const std::string without = d.content_hash("");
+  d.set_dims("grid/f", {"y", "x"});
+  EXPECT_NE(d.content_hash(""), without);
+  write_artifact_file(p, d);
+  bool current = false;
+  ArtifactData r = read_artifact_file(p, &current);
+  EXPECT_TRUE(current);
+  EXPECT_EQ(r.dataset("grid/f").dims, (std::vector<std::string>{"y", "x"}));
+  EXPECT_EQ(r.dataset("grid/x").dims, (std::vector<std::string>{"x"}));
+  EXPECT_TRUE(r.dataset("state/x").dims.empty());
+  EXPECT_EQ(r.content_hash(""), d.content_hash(""));
+  EXPECT_EQ(artifact_file_bytes(r), artifact_file_bytes(d));
+  EXPECT_EQ(coordinate_name("grid/f", "x"), "grid/x");
+  EXPECT_EQ(coordinate_name("f", "x"), "x");
+
+  ArtifactData bad = d;
+  bad.put("grid/g", {1, 2, 3, 4, 5, 6}, "k_n", "g", {3, 2});
+  bad.set_dims("grid/g", {"y", "x"});  // axis 0 has 3 values, y has 2
+  EXPECT_THROW(artifact_file_bytes(bad), ArtifactFileError);
+  EXPECT_THROW(bad.set_dims("grid/g", {"y"}), std::invalid_argument);
+  std::filesystem::remove(p);
+}
+
+TEST(ArtifactFile, FixedLengthStringsOfOlderFilesAreReadAsNotCurrent) {
+  auto dir = std::filesystem::temp_directory_path();
+  std::string p = (dir / ("gd-fixed-" + std::to_string(::getpid()) + ".h5")).string();
+  ArtifactData d = sample();
+  d.set_attribute("empty", "");
+  d.set_attribute("text", "\u03c3_xx in k_n");  // UTF-8
+  set_fixed_length_strings_for_testing(true);
+  write_artifact_file(p, d);
+  set_fixed_length_strings_for_testing(false);
+  bool current = true;
+  ArtifactData r = read_artifact_file(p, &current);
+  EXPECT_FALSE(current);
+  EXPECT_EQ(r.attribute("text"), "\u03c3_xx in k_n");
+  EXPECT_EQ(r.attribute("empty"), "");
+  EXPECT_EQ(r.content_hash(""), d.content_hash(""));
+  const std::vector<std::uint8_t> now = artifact_file_bytes(d);
+  EXPECT_NE(slurp(p), std::string(now.begin(), now.end()));
+  write_artifact_file(p, r);
+  read_artifact_file(p, &current);
+  EXPECT_TRUE(current);
+  std::filesystem::remove(p);
+}

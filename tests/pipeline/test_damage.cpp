@@ -117,6 +117,25 @@ TEST(Damage, AnArtifactWithoutTheChecksumBlockIsReadAndRewrittenWithOne) {
   EXPECT_TRUE(slurp(p) == current);
 }
 
+TEST(Damage, AnArtifactWithFixedLengthStringsIsReadAndRewrittenInTheCurrentForm) {
+  TempDir dir;
+  const io::Config cfg = granudrag::testing::ci_config();
+  auto g = pipeline::TaskGraph::build(cfg, {"size"});
+  ASSERT_TRUE(granudrag::testing::run_quietly(g, dir.path, 1).ok());
+  pipeline::ArtifactStore store(dir.path);
+  const pipeline::Task* size = g.find_by_label("size");
+  const fs::path p = store.path_for("size", size->key);
+  const std::string current = slurp(p);
+  // The older form: the same content with fixed-length string attributes.
+  io::set_fixed_length_strings_for_testing(true);
+  io::write_artifact_file(p.string(), io::read_artifact_file(p.string()));
+  io::set_fixed_length_strings_for_testing(false);
+  ASSERT_FALSE(slurp(p) == current);
+  EXPECT_EQ(store.check("size", size->key), pipeline::ArtifactState::Valid);
+  ASSERT_TRUE(store.load("size", size->key));
+  EXPECT_TRUE(slurp(p) == current);
+}
+
 TEST(Damage, AFileThatIsNotAnArtifactIsRefusedWithItsReason) {
   TempDir dir;
   const fs::path p = dir.path / "x.h5";
