@@ -24,7 +24,7 @@ const Color kEdge = Color::hex(0x2b2b2b);
 class Fig1Stage final : public FigureStage {
  public:
   std::string name() const override { return "fig1"; }
-  int version() const override { return 4; }
+  int version() const override { return 5; }
   std::string description() const override {
     return "Fig. 1: snapshot of the set-up (disks by size, walls, intruders, F_drag)";
   }
@@ -184,8 +184,8 @@ class Fig1Stage final : public FigureStage {
     t.add("x", "d", "particle centre x (wrapped)");
     t.add("y", "d", "particle centre y");
     t.add("radius", "d", "radius");
-    t.add("kind", "1", "0 mobile, 1 wall, 2 intruder");
-    t.add("species", "1", "0 small, 1 large, 2 intruder");
+    t.add_coded("kind", "particle kind", {"mobile", "wall", "intruder"});
+    t.add_coded("species", "particle species", {"small", "large", "intruder"});
     const auto& x = eq.f64("state/x");
     for (std::size_t i = 0; i < x.size(); ++i)
       t.row({x[i], eq.f64("state/y")[i], eq.f64("state/radius")[i], double(eq.i64("state/kind")[i]),

@@ -34,7 +34,7 @@ const std::vector<std::string> kExperiments = {"fig2_delta", "fig2_phi", "fig2_s
 class Fig2Stage final : public FigureStage {
  public:
   std::string name() const override { return "fig2"; }
-  int version() const override { return 15; }
+  int version() const override { return 16; }
   std::string description() const override {
     return "Fig. 2: V* against F*_drag for several Delta and phi, Eq. (4) for one intruder";
   }

@@ -40,7 +40,7 @@ int status_code(const std::string& s) {
 class Fig4Stage final : public FigureStage {
  public:
   std::string name() const override { return "fig4"; }
-  int version() const override { return 7; }
+  int version() const override { return 8; }
   std::string description() const override {
     return "Fig. 4: yield force F_Y against mu_b with F_Y = 9.2e2 mu_b m g";
   }
@@ -84,8 +84,9 @@ class Fig4Stage final : public FigureStage {
     t.add("F_lo", "k_n d", "largest force at which the intruders were stuck");
     t.add("F_hi", "k_n d", "smallest force at which they moved");
     t.add("F_Y_over_mu_b_m_g", "1", "F_Y / (mu_b m g), m the small-disk mass");
-    t.add("status", "1",
-          "0 done, 1 probe limit, 2 non-monotone, 3 stuck at every force, 4 moving at every force");
+    t.add_coded("status", "outcome of the yield search",
+                {"done", "probe_limit", "non_monotone", "stuck_at_every_force",
+                 "moving_at_every_force", "other"});
     t.add("probes", "1", "drag runs used by the search");
     t.add("g", "k_n d/m", "gravitational acceleration");
     t.add("pack_seed", "1", "packing of the search");

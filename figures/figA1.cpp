@@ -27,7 +27,7 @@ double value_of(const std::map<std::string, io::Value>& o, const io::Config& c,
 class FigA1Stage final : public FigureStage {
  public:
   std::string name() const override { return "figA1"; }
-  int version() const override { return 9; }
+  int version() const override { return 10; }
   std::string description() const override {
     return "Fig. A.1: V* against F*_drag for two and three intruders";
   }

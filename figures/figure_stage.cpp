@@ -16,8 +16,18 @@ namespace granudrag::figures {
 Column& Table::add(std::string name, std::string unit, std::string description) {
   for (const auto& c : columns_)
     if (c.name == name) throw std::logic_error("table: two columns named " + name);
-  columns_.push_back({std::move(name), std::move(unit), std::move(description), {}});
+  columns_.push_back({std::move(name), std::move(unit), std::move(description), {}, {}});
   return columns_.back();
+}
+
+Column& Table::add_coded(std::string name, std::string description,
+                        std::vector<std::string> levels) {
+  std::string legend;
+  for (std::size_t i = 0; i < levels.size(); ++i)
+    legend += (i ? ", " : "") + std::to_string(i) + " " + levels[i];
+  Column& c = add(std::move(name), "1", std::move(description) + " (" + legend + ")");
+  c.levels = std::move(levels);
+  return c;
 }
 
 Column& Table::operator[](const std::string& name) {
@@ -62,7 +72,13 @@ std::string Table::csv() const {
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = 0; j < columns_.size(); ++j) {
       out += j ? "," : "";
-      out += number_text(columns_[j].values[i]);
+      const Column& c = columns_[j];
+      const double v = c.values[i];
+      if (!c.levels.empty() && v >= 0.0 && v < static_cast<double>(c.levels.size()) &&
+          v == std::floor(v))
+        out += c.levels[static_cast<std::size_t>(v)];
+      else
+        out += number_text(v);
     }
     out += "\n";
   }
@@ -76,6 +92,11 @@ void Table::store(io::ArtifactData& out, const std::string& prefix) const {
     if (c.values.size() != n) throw std::logic_error("table: column " + c.name + " is short");
     out.put(prefix + "/" + c.name, c.values, c.unit, c.description);
     order += (order.empty() ? "" : ",") + c.name;
+    if (!c.levels.empty()) {
+      std::string words;
+      for (const auto& w : c.levels) words += (words.empty() ? "" : ",") + w;
+      out.set_attribute(prefix + "_levels_" + c.name, words);
+    }
   }
   out.set_attribute(prefix + "_columns", order);
 }
@@ -87,7 +108,13 @@ Table Table::load(const io::ArtifactData& in, const std::string& prefix) {
   while (std::getline(ss, name, ',')) {
     if (name.empty()) continue;
     const io::Dataset& d = in.dataset(prefix + "/" + name);
-    t.add(name, d.unit, d.description).values = d.f64;
+    Column& c = t.add(name, d.unit, d.description);
+    c.values = d.f64;
+    const std::string levels = prefix + "_levels_" + name;
+    if (in.has_attribute(levels)) {
+      std::stringstream words(in.attribute(levels));
+      for (std::string w; std::getline(words, w, ',');) c.levels.push_back(w);
+    }
   }
   return t;
 }

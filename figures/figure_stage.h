@@ -9,7 +9,7 @@
 //   png, pdf, svg    the figure (file bytes), drawn by the same canvas calls:
 //                    the PDF and SVG are vector pages (render/vector.h)
 //   csv              the table as CSV (header "name [unit]", shortest
-//                    round-trip decimals)
+//                    round-trip decimals; a coded column as its words)
 //   curves/<column>, curves_csv   the drawn curves (a formula, a fit), when
 //                    the figure has any
 // plus whatever extra datasets the figure adds (curves drawn from a formula).
@@ -42,6 +42,9 @@ struct Column {
   std::string unit;
   std::string description;
   std::vector<double> values;
+  // A coded column (a state, a kind): the word of each code 0, 1, 2, ...
+  // The CSV writes the word, the artifact the code (with the words beside).
+  std::vector<std::string> levels;
 };
 
 // The data behind a figure: equal-length float columns.
@@ -49,6 +52,9 @@ class Table {
  public:
   // Adds an empty column (returns it for filling).
   Column& add(std::string name, std::string unit, std::string description);
+  // Adds an empty coded column: values are codes 0..levels.size()-1, written
+  // to the CSV as levels[code]; the description gets the legend appended.
+  Column& add_coded(std::string name, std::string description, std::vector<std::string> levels);
   Column& operator[](const std::string& name);
   const Column& operator[](const std::string& name) const;
   const std::vector<Column>& columns() const { return columns_; }

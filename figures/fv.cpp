@@ -139,7 +139,7 @@ Table fv_table(const FvData& data) {
   t.add("F_drag", "k_n d", "drag force on each intruder, F*_drag");
   t.add("V", "d/sqrt(m/k_n)", "steady speed V* as measured");
   t.add("V_error", "d/sqrt(m/k_n)", "standard error of V (error bar +-1)");
-  t.add("state", "1", "0 stuck, 1 creeping, 2 moving");
+  t.add_coded("state", "steady state of the run", {"stuck", "creeping", "moving"});
   t.add("stuck", "1", "1 if stuck (drawn filled at V* = 0)");
   t.add("V_plotted", "d/sqrt(m/k_n)", "V* as drawn (0 for stuck runs)");
   t.add("steady", "1", "1 if the steady stage's quality is steady (stationary and converged)");

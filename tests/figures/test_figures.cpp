@@ -220,7 +220,13 @@ TEST(Figures, Fig2TableOrdersSeriesFlagsStuckAndFitsEq4) {
             "series,N_intruder,Delta [d],phi,F_drag [k_n d],V [d/sqrt(m/k_n)],"
             "V_error [d/sqrt(m/k_n)],state,stuck,V_plotted [d/sqrt(m/k_n)],steady,max_time");
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 7);
-  EXPECT_NE(text.find("2,1,nan,0.8,0.04,0.02,0.001,2,0,0.02,1,0\n"), std::string::npos);
+  // The coded state is written as its word; the artifact keeps the code
+  // and the words, and the table loads back with them.
+  EXPECT_NE(text.find("2,1,nan,0.8,0.04,0.02,0.001,moving,0,0.02,1,0\n"), std::string::npos);
+  EXPECT_NE(text.find(",stuck,1,0,"), std::string::npos);
+  EXPECT_EQ(r.data.attribute("table_levels_state"), "stuck,creeping,moving");
+  EXPECT_EQ(figures::Table::load(r.data)["state"].levels,
+            (std::vector<std::string>{"stuck", "creeping", "moving"}));
   // Every stuck row is flagged not steady and not ended on max_time; creeping rows ended on it.
   for (std::size_t i = 0; i < t["state"].values.size(); ++i) {
     if (t["state"].values[i] == 0) {
