@@ -48,7 +48,8 @@ struct ExecutorChoice {
 };
 
 int cmd_run(const Common& c, const std::vector<std::string>& targets, int jobs,
-            const std::vector<std::string>& force, int threads, const ExecutorChoice& executor) {
+            const std::vector<std::string>& force, int threads, const ExecutorChoice& executor,
+            bool quiet) {
   io::Config config = io::load_config(c.config, model::paper_schema());
   for (const auto& f : force)
     if (!pipeline::find_stage(f))
@@ -82,6 +83,7 @@ int cmd_run(const Common& c, const std::vector<std::string>& targets, int jobs,
   pipeline::RunSummary s;
   {
     pipeline::ProgressBoard board(std::cerr, pipeline::ProgressBoard::terminal_is_live());
+    board.set_quiet(quiet);
     s = pipeline::run_graph(graph, store, opt, board, *exec);
   }
   std::cout << "granudrag: " << graph.tasks().size() << " task(s): " << s.computed << " computed, "
@@ -319,6 +321,9 @@ int main(int argc, char** argv) {
   run->add_option("--force", force, "recompute this stage and everything below it (repeatable)");
   run->add_option("--cache", common.cache, "cache folder (default $GRANUDRAG_CACHE or ./cache)");
   run->add_option("--out", common.out, "folder for figures and their data tables (default ./out)");
+  bool quiet = false;
+  run->add_flag("--quiet,-q", quiet,
+                "no progress and no per-task lines: only failures, warnings and the summary");
   ExecutorChoice executor;
   run->add_option("--executor", executor.name,
                   "where tasks compute: local (threads, default) or slurm (one job per task)")
@@ -433,7 +438,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (run->parsed()) return cmd_run(common, targets, jobs, force, threads, executor);
+    if (run->parsed()) return cmd_run(common, targets, jobs, force, threads, executor, quiet);
     if (run_task->parsed()) return cmd_run_task(common, targets, task_key, threads, task_force);
     if (show_version) return cli::cmd_version(std::cout);
     if (status->parsed()) return cmd_status(common, targets, status_json);

@@ -133,6 +133,9 @@ std::vector<SweepPoint> experiment_points(const io::Config& config,
 
 class FigureStage : public pipeline::Stage {
  public:
+  // A figure renders in about a second from cached artifacts: under SLURM
+  // the submitter draws it.
+  bool runs_on_submitter() const override { return true; }
   std::vector<std::string> keys() const final;
   // figure_inputs(config).
   std::vector<pipeline::StageInput> inputs(const io::Config& config) const final;

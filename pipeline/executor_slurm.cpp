@@ -6,16 +6,21 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <deque>
 #include <fstream>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <thread>
 
 #include "io/sha256.h"
+#include "pipeline/runner.h"
+#include "pipeline/store.h"
 
 namespace granudrag::pipeline {
 
@@ -74,7 +79,8 @@ struct QueuedJob {
 
 // squeue's view of this user's granudrag jobs, by job name.
 std::optional<std::multimap<std::string, QueuedJob>> list_queue(std::string* error) {
-  CommandResult r = run_shell("squeue --me -h -o '%i %j %T'");
+  // -r: one line per array element ("123_4"), pending ones included.
+  CommandResult r = run_shell("squeue --me -h -r -o '%i %j %T'");
   if (r.exit_code != 0) {
     if (error) *error = trimmed(r.output);
     return std::nullopt;
@@ -84,7 +90,7 @@ std::optional<std::multimap<std::string, QueuedJob>> list_queue(std::string* err
     std::istringstream fields(line);
     std::string id, name, state;
     if (!(fields >> id >> name >> state)) continue;
-    if (name.rfind("gd-", 0) != 0) continue;
+    if (name.rfind("gd-", 0) != 0 && name.rfind("gda-", 0) != 0) continue;
     jobs.emplace(name, QueuedJob{id, state});
   }
   return jobs;
@@ -137,8 +143,8 @@ enum class Phase { Waiting, Queued, Running, Settled };
 
 struct Tracked {
   Phase phase = Phase::Waiting;
-  std::string job_name;
-  std::string job_id;
+  std::string job_name;  // its own job's, or its array's
+  std::string job_id;    // "123", or "123_4" for element 4 of array job 123
   std::optional<Clock::time_point> left_queue;  // when squeue stopped listing it
 };
 
@@ -156,13 +162,76 @@ fs::path slurm_log_path(const fs::path& cache_root, const std::string& stage,
   return cache_root / "slurm" / (stage + "-" + key.substr(0, 16) + ".log");
 }
 
+std::string slurm_array_job_name(const std::string& first_key, const fs::path& cache_root) {
+  return "gda-" + slurm_job_name(first_key, cache_root).substr(3);
+}
+
+fs::path slurm_array_keys_path(const fs::path& cache_root, const std::string& array_job_name) {
+  return cache_root / "slurm" / (array_job_name + ".keys");
+}
+
+namespace {
+
+// The queue by task: the first 16 hex digits of a task's key -> the jobs
+// computing it, a plain job's from its name, an array element's from the
+// array's key list (line i of <cache>/slurm/<array name>.keys is element i).
+std::multimap<std::string, QueuedJob> jobs_by_task(
+    const std::multimap<std::string, QueuedJob>& queue, const fs::path& cache_root,
+    const std::string& tag) {
+  std::multimap<std::string, QueuedJob> out;
+  std::map<std::string, std::vector<std::string>> array_keys;
+  for (const auto& [name, job] : queue) {
+    if (name.size() < tag.size() || name.compare(name.size() - tag.size(), tag.size(), tag) != 0)
+      continue;  // another cache's
+    if (name.rfind("gd-", 0) == 0) {
+      out.emplace(name.substr(3, 16), job);
+      continue;
+    }
+    auto [it, fresh] = array_keys.try_emplace(name);
+    if (fresh) {
+      std::ifstream in(slurm_array_keys_path(cache_root, name));
+      for (std::string k; std::getline(in, k);) it->second.push_back(k);
+    }
+    const auto us = job.id.find('_');
+    if (us == std::string::npos) continue;
+    const std::string index = job.id.substr(us + 1);
+    if (index.empty() || index.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::size_t i = std::stoul(index);
+    if (i < it->second.size()) out.emplace(it->second[i].substr(0, 16), job);
+  }
+  return out;
+}
+
+// The sbatch resources of a task's job: slurm.<stage>.minutes/mem_mb/cpus
+// where the schema has them (the stages that run as jobs).
+struct JobResources {
+  std::string time;  // sbatch --time (minutes), empty: the cluster's default
+  std::string mem;   // sbatch --mem (MiB), empty: the cluster's default
+  int cpus = 1;
+};
+
+JobResources resources_of(const Task& t, int default_threads) {
+  JobResources r;
+  r.cpus = std::max(1, default_threads);
+  const std::string p = "slurm." + t.stage->name() + ".";
+  const auto& v = t.config.values();
+  if (v.count(p + "minutes"))
+    r.time = std::to_string(static_cast<long>(std::ceil(t.config.real(p + "minutes"))));
+  if (v.count(p + "mem_mb")) r.mem = std::to_string(t.config.integer(p + "mem_mb"));
+  if (v.count(p + "cpus") && t.config.integer(p + "cpus") > 0)
+    r.cpus = static_cast<int>(t.config.integer(p + "cpus"));
+  return r;
+}
+
+}  // namespace
+
 void SlurmExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const RunOptions& options,
                             ProgressBoard& board, std::vector<TaskOutcome>& outcomes) {
   const auto& tasks = graph.tasks();
   const std::size_t n = tasks.size();
   const std::set<std::size_t> forced = forced_tasks(graph, options.force);
   const fs::path cache_root = fs::absolute(store.root());
-  auto warn = [&](const std::string& w) { board.log(w); };
+  auto warn = [&](const std::string& w) { board.warn(w); };
 
   std::vector<Tracked> tracked(n);
   auto settle = [&](std::size_t i, TaskOutcome out) {
@@ -190,16 +259,19 @@ void SlurmExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const 
       throw std::runtime_error("no SLURM controller reachable: squeue failed for " +
                                std::to_string(static_cast<int>(options_.start_retry_seconds)) +
                                " s: " + queue_error);
-    board.log("slurm: squeue failed (" + queue_error + "); retrying");
+    board.warn("slurm: squeue failed (" + queue_error + "); retrying");
     std::this_thread::sleep_for(std::chrono::seconds(2));
   }
   if (!options_.dry_run)
     fs::create_directories(cache_root / "slurm");  // sbatch --output needs the folder
+  const std::string own_name = slurm_job_name(std::string(64, '0'), cache_root);
+  const std::string tag = own_name.substr(own_name.rfind('-'));  // "-<cache tag>"
   int adopted = 0;
+  const auto queued_tasks = jobs_by_task(*queue, cache_root, tag);
   for (const auto& t : tasks) {
     Tracked& tr = tracked[t->index];
     tr.job_name = slurm_job_name(t->key, cache_root);
-    auto [first, last] = queue->equal_range(tr.job_name);
+    auto [first, last] = queued_tasks.equal_range(t->key.substr(0, 16));
     for (auto it = first; it != last; ++it) {
       if (state_is_final(it->second.state)) continue;
       tr.job_id = it->second.id;
@@ -258,47 +330,116 @@ void SlurmExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const 
     return s.str();
   };
 
-  const std::string threads = std::to_string(std::max(1, options.threads));
-  auto sbatch_command = [&](const Task& t) {
-    std::string job = "exec " + shell_quote(options_.granudrag.string()) + " run-task " +
+  // The sbatch command of a group of ready tasks of one stage: one job, or
+  // one job array whose element i computes the i-th task (each writes its
+  // own log, <cache>/slurm/<stage>-<key16>.log, as a plain job does).
+  auto job_command = [&](const Task& t, const std::string& key, int cpus) {
+    std::string job = shell_quote(options_.granudrag.string()) + " run-task " +
                       shell_quote(options_.config.string()) + " --cache " +
-                      shell_quote(cache_root.string()) + " --key " + t.key + " --threads " +
-                      threads;
+                      shell_quote(cache_root.string()) + " --key " + key + " --threads " +
+                      std::to_string(cpus);
     for (const auto& target : options_.targets) job += " --target " + shell_quote(target);
     if (forced.count(t.index)) job += " --force";
-    std::string cmd = "sbatch --parsable --job-name=" + tracked[t.index].job_name + " --output=" +
-                      shell_quote(slurm_log_path(cache_root, t.stage->name(), t.key).string()) +
-                      " --open-mode=truncate --cpus-per-task=" + threads;
+    return job;
+  };
+  auto sbatch_command = [&](const std::vector<const Task*>& group, const std::string& job_name) {
+    const Task& t = *group.front();
+    const JobResources res = resources_of(t, options.threads);
+    std::string cmd = "sbatch --parsable --job-name=" + job_name;
+    std::string wrap;
+    if (group.size() == 1) {
+      cmd += " --output=" + shell_quote(slurm_log_path(cache_root, t.stage->name(), t.key).string()) +
+             " --open-mode=truncate";
+      wrap = "exec " + job_command(t, t.key, res.cpus);
+    } else {
+      cmd += " --array=0-" + std::to_string(group.size() - 1) + " --output=/dev/null";
+      wrap = "set --";
+      for (const Task* g : group)
+        wrap += " " + g->key + " " +
+                shell_quote(slurm_log_path(cache_root, g->stage->name(), g->key).string());
+      wrap += "; shift $((2 * SLURM_ARRAY_TASK_ID)); exec >\"$2\" 2>&1; exec " +
+              job_command(t, "\"$1\"", res.cpus);
+    }
+    cmd += " --cpus-per-task=" + std::to_string(res.cpus);
+    if (!res.time.empty()) cmd += " --time=" + res.time;
+    if (!res.mem.empty()) cmd += " --mem=" + res.mem;
     if (!options_.partition.empty()) cmd += " --partition=" + shell_quote(options_.partition);
     for (const auto& a : options_.sbatch_args) cmd += " " + shell_quote(a);
-    cmd += " --wrap=" + shell_quote(job);
+    cmd += " --wrap=" + shell_quote(wrap);
     return cmd;
   };
+  // Ready tasks that go out together: by stage and --force, in task order.
+  auto group_ready = [&](const std::vector<const Task*>& ready) {
+    std::vector<std::vector<const Task*>> groups;
+    std::map<std::pair<std::string, bool>, std::size_t> at;
+    for (const Task* t : ready) {
+      auto k = std::make_pair(t->stage->name(), forced.count(t->index) > 0);
+      auto it = at.find(k);
+      if (it == at.end()) {
+        at[k] = groups.size();
+        groups.push_back({t});
+      } else {
+        groups[it->second].push_back(t);
+      }
+    }
+    return groups;
+  };
+  auto name_of_group = [&](const std::vector<const Task*>& group) {
+    return group.size() == 1 ? tracked[group.front()->index].job_name
+                             : slurm_array_job_name(group.front()->key, cache_root);
+  };
   if (options_.dry_run) {
-    int would = 0;
+    int would = 0, local = 0;
     std::set<std::size_t> pending;  // would be submitted, or is in the queue already
     for (const auto& t : tasks)
       if (tracked[t->index].phase != Phase::Settled) pending.insert(t->index);
+    std::vector<const Task*> at_once;
     for (const auto& t : tasks) {
       if (tracked[t->index].phase != Phase::Waiting) continue;
       std::string after;
       for (const auto& [name, up] : t->inputs)
         if (pending.count(up->index)) after += (after.empty() ? "" : ", ") + up->label;
-      board.log("slurm dry run: " + t->label +
-                (after.empty() ? " (inputs cached: submitted at once)"
-                               : " (submitted once " + after + " completed)"));
-      board.log("  " + sbatch_command(*t));
+      if (t->stage->runs_on_submitter()) {
+        board.warn("slurm dry run: " + t->label + " (computed on the submitting node" +
+                   (after.empty() ? ")" : " once " + after + " completed)"));
+        ++local;
+      } else if (after.empty()) {
+        at_once.push_back(t.get());
+      } else {
+        board.warn("slurm dry run: " + t->label + " (submitted once " + after +
+                   " completed, with the tasks of its stage ready then as one array)");
+      }
+      if (!t->stage->runs_on_submitter()) ++would;
       TaskOutcome out;
       out.kind = TaskOutcome::Kind::Skipped;
       out.message = "dry run: not submitted";
       settle(t->index, out);
-      ++would;
     }
-    board.log("slurm dry run: " + std::to_string(would) + " job(s) would be submitted, none was");
+    for (const auto& group : group_ready(at_once)) {
+      std::string labels;
+      for (const Task* t : group) labels += (labels.empty() ? "" : ", ") + t->label;
+      board.warn("slurm dry run: " + labels + " (inputs cached: submitted at once" +
+                 (group.size() > 1 ? ", as one array of " + std::to_string(group.size()) : "") +
+                 ")");
+      board.warn("  " + sbatch_command(group, name_of_group(group)));
+    }
+    board.warn("slurm dry run: " + std::to_string(would) + " job(s) would be submitted, " +
+               std::to_string(local) + " task(s) computed on the submitting node; none was");
     return;
   }
-  auto sbatch = [&](const Task& t, std::string* error) -> std::optional<std::string> {
-    CommandResult r = run_shell(sbatch_command(t));
+  auto sbatch = [&](const std::vector<const Task*>& group, const std::string& job_name,
+                    std::string* error) -> std::optional<std::string> {
+    if (group.size() > 1) {  // the key list first: a restarted submitter maps elements by it
+      std::string keys;
+      for (const Task* t : group) keys += t->key + "\n";
+      try {
+        write_file_atomically(slurm_array_keys_path(cache_root, job_name), keys);
+      } catch (const std::exception& e) {
+        *error = std::string("cannot write the array's key list: ") + e.what();
+        return std::nullopt;
+      }
+    }
+    CommandResult r = run_shell(sbatch_command(group, job_name));
     std::string id;
     auto lines = split_lines(r.output);
     if (r.exit_code == 0 && !lines.empty()) {
@@ -337,6 +478,7 @@ void SlurmExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const 
     int in_flight = 0;
     for (const auto& tr : tracked)
       in_flight += tr.phase == Phase::Queued || tr.phase == Phase::Running;
+    std::vector<const Task*> ready_tasks;
     for (const auto& t : tasks) {
       const std::size_t i = t->index;
       if (tracked[i].phase != Phase::Waiting) continue;
@@ -353,11 +495,26 @@ void SlurmExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const 
         TaskOutcome out;
         out.kind = TaskOutcome::Kind::Skipped;
         out.message = "an upstream task failed";
-        board.log(t->label + ": not run: " + failed_input->label + " did not complete");
+        board.warn(t->label + ": not run: " + failed_input->label + " did not complete");
         settle(i, out);
         continue;
       }
       if (!ready) continue;
+      if (t->stage->runs_on_submitter()) {
+        // Cheap: computed here, through the same code as a local run.
+        TaskOutcome out = compute_task(*t, graph, store, options, board, forced.count(i) > 0);
+        if (out.kind == TaskOutcome::Kind::Computed) {
+          char buf[64];
+          std::snprintf(buf, sizeof buf, " (on the submitting node, %.2f s)", out.seconds);
+          board.log(t->label + ": computed " + out.path.string() + buf);
+        } else if (out.kind == TaskOutcome::Kind::Cached && options.log_cached) {
+          board.log(t->label + ": cached  " + out.path.string());
+        } else if (out.kind == TaskOutcome::Kind::Failed) {
+          board.warn(t->label + ": FAILED: " + out.message);
+        }
+        settle(i, out);
+        continue;
+      }
       if (submission_broken) {
         TaskOutcome out;
         out.kind = TaskOutcome::Kind::Skipped;
@@ -365,19 +522,38 @@ void SlurmExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const 
         settle(i, out);
         continue;
       }
-      if (options_.max_jobs > 0 && in_flight >= options_.max_jobs) continue;
+      ready_tasks.push_back(t.get());
+    }
+    for (auto group : group_ready(ready_tasks)) {
+      if (options_.max_jobs > 0) {
+        const int room = options_.max_jobs - in_flight;
+        if (room <= 0) break;
+        if (static_cast<int>(group.size()) > room) group.resize(static_cast<std::size_t>(room));
+      }
+      const std::string job_name = name_of_group(group);
       std::string error;
-      if (auto id = sbatch(*t, &error)) {
-        tracked[i].job_id = *id;
-        tracked[i].phase = Phase::Queued;
-        ++in_flight;
-        board.log(t->label + ": submitted as SLURM job " + *id + " (" + tracked[i].job_name + ")");
+      if (auto id = sbatch(group, job_name, &error)) {
+        for (std::size_t e = 0; e < group.size(); ++e) {
+          Tracked& tr = tracked[group[e]->index];
+          tr.job_id = group.size() == 1 ? *id : *id + "_" + std::to_string(e);
+          tr.job_name = job_name;
+          tr.phase = Phase::Queued;
+          ++in_flight;
+          board.log(group[e]->label + ": submitted as SLURM job " + tr.job_id + " (" + job_name +
+                    ")");
+        }
+        if (group.size() > 1)
+          board.log("slurm: " + std::to_string(group.size()) + " " +
+                    group.front()->stage->name() + " tasks as array job " + *id + " (" +
+                    job_name + ")");
       } else {
-        TaskOutcome out;
-        out.kind = TaskOutcome::Kind::Failed;
-        out.message = error;
-        board.log(t->label + ": FAILED: " + error);
-        settle(i, out);
+        for (const Task* t : group) {
+          TaskOutcome out;
+          out.kind = TaskOutcome::Kind::Failed;
+          out.message = error;
+          board.warn(t->label + ": FAILED: " + error);
+          settle(t->index, out);
+        }
         submission_broken = true;  // the next sbatch would fail alike
         submission_error = error;
       }
@@ -396,7 +572,7 @@ void SlurmExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const 
       if (!queue_failing) {
         queue_failing = true;
         queue_failing_since = Clock::now();
-        board.log("slurm: squeue failed (" + queue_error + "); retrying");
+        board.warn("slurm: squeue failed (" + queue_error + "); retrying");
       } else if (Clock::now() - queue_failing_since > std::chrono::minutes(10)) {
         for (std::size_t i = 0; i < n; ++i) {
           if (tracked[i].phase != Phase::Queued && tracked[i].phase != Phase::Running) continue;
@@ -404,20 +580,21 @@ void SlurmExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const 
           out.kind = TaskOutcome::Kind::Failed;
           out.message = "SLURM job " + tracked[i].job_id +
                         ": squeue has failed for 10 minutes: " + queue_error;
-          board.log(tasks[i]->label + ": FAILED: " + out.message);
+          board.warn(tasks[i]->label + ": FAILED: " + out.message);
           settle(i, out);
         }
       }
       continue;
     }
     queue_failing = false;
+    const auto by_task = jobs_by_task(*queue, cache_root, tag);
 
     for (const auto& t : tasks) {
       const std::size_t i = t->index;
       Tracked& tr = tracked[i];
       if (tr.phase != Phase::Queued && tr.phase != Phase::Running) continue;
       std::optional<std::string> state;
-      auto [first, last] = queue->equal_range(tr.job_name);
+      auto [first, last] = by_task.equal_range(t->key.substr(0, 16));
       for (auto it = first; it != last; ++it)
         if (it->second.id == tr.job_id) state = it->second.state;
       if (state && !state_is_final(*state)) {
@@ -454,7 +631,7 @@ void SlurmExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const 
                         ? "SLURM job " + tr.job_id + " left an artifact that does not verify (" +
                               problem + ")"
                         : failure_of(*t, tr);
-      board.log(t->label + ": FAILED: " + out.message);
+      board.warn(t->label + ": FAILED: " + out.message);
       settle(i, out);
     }
   }

@@ -1,10 +1,26 @@
 // Runs the tasks of a graph as SLURM jobs.
 //
-// Each task whose inputs are in the store is submitted as one job,
+// Each task whose inputs are in the store is submitted as a job,
 //   sbatch --job-name=gd-<key16>-<cache6> --output=<cache>/slurm/<stage>-<key16>.log
 //          --wrap "granudrag run-task CONFIG --cache CACHE --key KEY [--target T]..."
 // and the job computes exactly that task into the shared cache through
 // compute_task() and ArtifactStore::save, as a local run would.
+//
+// Arrays: the tasks of one stage that become ready in the same poll go out
+// as one job array (sbatch --array=0-(k-1)) whose element i runs the i-th
+// task's run-task line and writes that task's log; a restarted submitter
+// maps the array's elements back to tasks through the key list written
+// before the array is submitted. `--max-jobs` counts elements.
+//
+// Local tasks: a stage whose tasks take well under a second
+// (Stage::runs_on_submitter: size, steady, fit, the figures) is computed by
+// the submitting process itself, as Snakemake's localrules, so a sweep does
+// not queue hundreds of sub-second jobs.
+//
+// Resources: each job asks for --time, --mem and --cpus-per-task from the
+// config keys slurm.<stage>.minutes, .mem_mb and .cpus (defaults from the
+// paper profile's measured costs); --sbatch-arg options come after them and
+// override them.
 //
 // Dependencies: the submitting process waits and submits a task once its
 // inputs have landed in the cache, rather than chaining jobs with
@@ -75,6 +91,13 @@ class SlurmExecutor final : public Executor {
 
 // The job name of a task: "gd-<first 16 hex digits of key>-<6 of the cache tag>".
 std::string slurm_job_name(const std::string& key, const std::filesystem::path& cache_root);
+// The name of a job array of ready tasks of one stage:
+// "gda-<key16 of its first task>-<cache tag>"; its key list (one full key
+// per line, line i for element i) is <cache>/slurm/<name>.keys.
+std::string slurm_array_job_name(const std::string& first_key,
+                                 const std::filesystem::path& cache_root);
+std::filesystem::path slurm_array_keys_path(const std::filesystem::path& cache_root,
+                                            const std::string& array_job_name);
 // The log file of a task's job: <cache>/slurm/<stage>-<key16>.log.
 std::filesystem::path slurm_log_path(const std::filesystem::path& cache_root,
                                      const std::string& stage, const std::string& key);

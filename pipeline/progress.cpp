@@ -48,6 +48,19 @@ std::string format_duration(double s) {
   return buf;
 }
 
+std::string overall_progress_line(std::size_t done, std::size_t total, std::size_t cached,
+                                  std::size_t computed, std::size_t failed, std::size_t running,
+                                  double eta_seconds) {
+  std::string out = "granudrag: " + std::to_string(done) + "/" + std::to_string(total) +
+                    " tasks done (" + std::to_string(cached) + " cached, " +
+                    std::to_string(computed) + " computed";
+  if (failed) out += ", " + std::to_string(failed) + " failed";
+  out += ")";
+  if (running) out += ", " + std::to_string(running) + " running";
+  if (eta_seconds >= 0 && done < total) out += ", ETA " + format_duration(eta_seconds);
+  return out;
+}
+
 class BoardTaskProgress final : public TaskProgress {
  public:
   BoardTaskProgress(ProgressBoard& board, ProgressBoard::Entry* e) : board_(board), e_(e) {}
@@ -108,9 +121,16 @@ void ProgressBoard::finish(Entry* e) {
   if (live_) redraw_locked();
 }
 
+void ProgressBoard::set_quiet(bool quiet) {
+  std::lock_guard<std::mutex> lock(mu_);
+  quiet_ = quiet;
+  if (quiet_) live_ = false;  // the renderer draws nothing while quiet
+}
+
 void ProgressBoard::report(Entry* e) {
   if (live_) return;  // the renderer thread draws
   std::lock_guard<std::mutex> lock(mu_);
+  if (quiet_) return;
   auto now = Clock::now();
   if (std::chrono::duration<double>(now - e->last_plain).count() < plain_interval_) return;
   e->last_plain = now;
@@ -119,6 +139,15 @@ void ProgressBoard::report(Entry* e) {
 }
 
 void ProgressBoard::log(const std::string& line) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (quiet_) return;
+  clear_locked();
+  out_ << line << "\n";
+  if (live_) redraw_locked();
+  out_.flush();
+}
+
+void ProgressBoard::warn(const std::string& line) {
   std::lock_guard<std::mutex> lock(mu_);
   clear_locked();
   out_ << line << "\n";
@@ -131,6 +160,10 @@ void ProgressBoard::set_status(const std::string& line) {
   if (line == status_) return;
   status_ = line;
   status_printed_ = false;
+  if (quiet_) {
+    status_printed_ = true;
+    return;
+  }
   if (live_) {
     redraw_locked();
     return;
@@ -172,7 +205,7 @@ void ProgressBoard::render_loop() {
   while (!stop_) {
     cv_.wait_for(lock, std::chrono::milliseconds(250));
     if (stop_) break;
-    redraw_locked();
+    if (live_) redraw_locked();
   }
 }
 

@@ -10,6 +10,10 @@
 // failed counts) is drawn under the running tasks on a terminal; elsewhere
 // it is printed when it changes, at most once every `plain_interval`
 // seconds, and its last value once more when the board closes.
+//
+// Quiet (--quiet): no progress, no status and no log lines, only warn()
+// lines (failures, damaged artifacts) -- the command's summary is printed by
+// its caller.
 #pragma once
 
 #include <chrono>
@@ -35,8 +39,14 @@ class ProgressBoard {
   // True when stderr is a terminal and the CI variable is not set.
   static bool terminal_is_live();
 
+  // Quiet (see above); before any task starts.
+  void set_quiet(bool quiet);
+
   std::unique_ptr<TaskProgress> start(const std::string& label);
+  // An informational line (not shown when quiet).
   void log(const std::string& line);
+  // A line that is shown even when quiet: a failure, a damaged artifact.
+  void warn(const std::string& line);
   // Replaces the status line (empty: none).
   void set_status(const std::string& line);
 
@@ -61,10 +71,18 @@ class ProgressBoard {
   bool status_printed_ = true;  // plain mode: the last value has been printed
   std::chrono::steady_clock::time_point status_printed_at_{};
   bool stop_ = false;
+  bool quiet_ = false;
   std::thread renderer_;
 };
 
 // "1h02m", "3m05s", "12s"
 std::string format_duration(double seconds);
+
+// The overall line of a run: "granudrag: k/N tasks done (c cached, m
+// computed[, f failed]), r running, ETA t" (ETA left out when negative:
+// unknown).
+std::string overall_progress_line(std::size_t done, std::size_t total, std::size_t cached,
+                                  std::size_t computed, std::size_t failed, std::size_t running,
+                                  double eta_seconds);
 
 }  // namespace granudrag::pipeline

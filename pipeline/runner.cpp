@@ -53,6 +53,7 @@ StageResult run_search(const SearchStage& search, const Task& t, const TaskGraph
     sub_options.jobs = 1;
     sub_options.force.clear();
     sub_options.log_cached = false;
+    sub_options.overall_status = false;  // the outer run's line stays
     RunSummary s = run_graph(sub, store, sub_options, board);
     if (!s.ok()) {
       std::string why;
@@ -61,7 +62,7 @@ StageResult run_search(const SearchStage& search, const Task& t, const TaskGraph
       throw std::runtime_error("probe " + pt.label + " failed: " + why);
     }
     auto data =
-        store.load(probe_stage->name(), pt.key, [&](const std::string& w) { board.log(w); });
+        store.load(probe_stage->name(), pt.key, [&](const std::string& w) { board.warn(w); });
     if (!data) throw std::runtime_error("probe " + pt.label + " vanished from the cache");
     probe_data.push_back(std::move(*data));
     probes.push_back(Probe{*next, pt.key, &probe_data.back()});
@@ -139,7 +140,7 @@ TaskOutcome compute_task(const Task& t, const TaskGraph& graph, ArtifactStore& s
   TaskOutcome out;
   auto t0 = std::chrono::steady_clock::now();
   const std::string& stage = t.stage->name();
-  auto warn = [&](const std::string& w) { board.log(w); };
+  auto warn = [&](const std::string& w) { board.warn(w); };
   try {
     // A cached artifact needs no lock: reading a complete cache works on a
     // read-only file system (a published cache, a shared folder). Only a
@@ -168,7 +169,7 @@ TaskOutcome compute_task(const Task& t, const TaskGraph& graph, ArtifactStore& s
       if (!data) {
         // Removed (or damaged and removed) since it was made or found: make
         // it again rather than fail everything below it.
-        board.log(t.label + ": input " + up->label + " vanished from the cache; recomputing it");
+        board.warn(t.label + ": input " + up->label + " vanished from the cache; recomputing it");
         const TaskOutcome again = compute_task(*up, graph, store, options, board, false);
         if (again.kind == TaskOutcome::Kind::Failed)
           throw std::runtime_error(
@@ -255,6 +256,36 @@ void LocalExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const 
   for (const auto& t : tasks) waiting[t->index] = static_cast<int>(t->inputs.size());
   std::size_t done_count = 0;
 
+  // The overall line: counts, and an ETA from the computed tasks' times so
+  // far (per stage; a task whose file exists is taken as cached), spread
+  // over the jobs. Unknown until a task has been computed.
+  const auto t_start = std::chrono::steady_clock::now();
+  std::vector<bool> file_exists(n, false);
+  for (std::size_t i = 0; i < n; ++i)
+    file_exists[i] = std::filesystem::exists(store.path_for(tasks[i]->stage->name(), tasks[i]->key));
+  std::map<std::string, std::pair<double, int>> stage_seconds;  // sum, count of computed
+  double all_seconds = 0;
+  int all_computed = 0;
+  std::size_t n_cached = 0, n_computed = 0, n_failed = 0, n_running = 0;
+  const int jobs_used =
+      std::max(1, std::min<int>(options.jobs, static_cast<int>(std::max<std::size_t>(n, 1))));
+  auto update_status = [&] {  // under mu
+    if (!options.overall_status) return;
+    double eta = -1;
+    if (all_computed > 0) {
+      double left = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (finished[i] || file_exists[i]) continue;
+        auto it = stage_seconds.find(tasks[i]->stage->name());
+        left += it != stage_seconds.end() ? it->second.first / it->second.second
+                                          : all_seconds / all_computed;
+      }
+      eta = left / jobs_used;
+    }
+    board.set_status(overall_progress_line(done_count, n, n_cached, n_computed, n_failed,
+                                           n_running, eta));
+  };
+
   auto worker = [&] {
     std::unique_lock<std::mutex> lock(mu);
     while (true) {
@@ -281,6 +312,7 @@ void LocalExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const 
       }
       std::size_t i = *next;
       started[i] = true;
+      ++n_running;
       lock.unlock();
       TaskOutcome out = compute_task(*tasks[i], graph, store, options, board, forced.count(i) > 0);
       const Task& t = *tasks[i];
@@ -295,7 +327,7 @@ void LocalExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const 
           break;
         }
         case TaskOutcome::Kind::Failed:
-          board.log(t.label + ": FAILED: " + out.message);
+          board.warn(t.label + ": FAILED: " + out.message);
           break;
         case TaskOutcome::Kind::Skipped:
           break;
@@ -304,6 +336,18 @@ void LocalExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const 
       outcomes[i] = out;
       finished[i] = true;
       ++done_count;
+      --n_running;
+      if (out.kind == TaskOutcome::Kind::Cached) ++n_cached;
+      if (out.kind == TaskOutcome::Kind::Failed) ++n_failed;
+      if (out.kind == TaskOutcome::Kind::Computed) {
+        ++n_computed;
+        auto& [sum, count] = stage_seconds[t.stage->name()];
+        sum += out.seconds;
+        ++count;
+        all_seconds += out.seconds;
+        ++all_computed;
+      }
+      update_status();
       for (Task* d : t.dependents) {
         --waiting[d->index];
         if (out.kind == TaskOutcome::Kind::Failed) blocked[d->index] = true;
@@ -319,6 +363,11 @@ void LocalExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const 
   for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
   worker();
   for (auto& th : pool) th.join();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  if (options.overall_status)
+    board.set_status(overall_progress_line(done_count, n, n_cached, n_computed, n_failed, 0, -1) +
+                     " in " + format_duration(wall));
 }
 
 RunSummary run_graph(const TaskGraph& graph, ArtifactStore& store, const RunOptions& options,
@@ -339,7 +388,7 @@ RunSummary run_graph(const TaskGraph& graph, ArtifactStore& store, const RunOpti
       const TaskOutcome& o = summary.outcomes[t->index];
       if (!t->stage->has_exports()) continue;
       if (o.kind != TaskOutcome::Kind::Cached && o.kind != TaskOutcome::Kind::Computed) continue;
-      auto data = store.load(t->stage->name(), t->key, [&](const std::string& w) { board.log(w); });
+      auto data = store.load(t->stage->name(), t->key, [&](const std::string& w) { board.warn(w); });
       if (!data) continue;
       for (const auto& f : t->stage->exports(*data)) {
         std::filesystem::path p = options.out_dir / f.name;

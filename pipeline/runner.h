@@ -27,6 +27,7 @@ struct RunOptions {
   int threads = 1;                // threads inside one task (results do not depend on it)
   std::set<std::string> force;    // stages to recompute (with everything below them)
   bool log_cached = true;         // print a line for every cached task
+  bool overall_status = true;     // keep the board's "k/N tasks done, ETA" line
   std::filesystem::path out_dir;  // where stages' exports (figures) go; empty: none
   // Take the per-artifact flock while checking and computing a task. Off in
   // a SLURM job: flock is not reliable on a cache shared across hosts (NFS),

@@ -138,6 +138,12 @@ class Stage {
   // first key orders the candidates (the largest value is taken). Default:
   // none.
   virtual std::vector<std::string> extendable_keys() const { return {}; }
+  // Under --executor slurm, whether the submitting process computes this
+  // stage's tasks itself instead of submitting a job (Snakemake's
+  // localrules): for stages whose tasks take well under a second (the
+  // system size, a steady-state analysis, the figures), where a job's
+  // scheduling would cost more than the task. Results do not depend on it.
+  virtual bool runs_on_submitter() const { return false; }
   // Files published from this stage's artifact (default: none).
   virtual bool has_exports() const { return false; }
   virtual std::vector<ExportFile> exports(const io::ArtifactData&) const { return {}; }

@@ -78,6 +78,7 @@ MeanErr mean_err(const std::vector<double>& v) {
 
 class FitStage final : public Stage {
  public:
+  bool runs_on_submitter() const override { return true; }
   std::string name() const override { return "fit"; }
   int version() const override { return 3; }
   std::string description() const override {

@@ -10,6 +10,7 @@ namespace {
 
 class SizeStage final : public Stage {
  public:
+  bool runs_on_submitter() const override { return true; }
   std::string name() const override { return "size"; }
   int version() const override { return 1; }
   std::string description() const override {

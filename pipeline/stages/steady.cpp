@@ -42,6 +42,7 @@ namespace {
 
 class SteadyStage final : public Stage {
  public:
+  bool runs_on_submitter() const override { return true; }
   std::string name() const override { return "steady"; }
   // 5: steady.stuck_window left the keys; the version enters the yield
   // searches' keys (their probes are steady tasks), so they are redone too.

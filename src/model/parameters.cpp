@@ -287,6 +287,31 @@ io::Schema build() {
   // --- execution (never part of an artifact key: results do not depend on it)
   s.add(integer("run.threads", 1, "1", closed(1, 256),
                 "threads per simulation (results are bit-identical for any value)"));
+  // --- SLURM resources of the stages that run as jobs (--executor slurm;
+  // never part of an artifact key). Defaults are about 5-10x the longest
+  // task of the paper profile measured on one core (docs/cluster.md).
+  struct JobDefaults {
+    const char* stage;
+    double minutes;
+    const char* what;
+  };
+  for (const JobDefaults& j : {JobDefaults{"pack", 30.0, "a packing"},
+                               JobDefaults{"equilibrate", 30.0, "an equilibration"},
+                               JobDefaults{"drag", 120.0, "a drag run"},
+                               JobDefaults{"yield", 720.0, "a yield search (all its probes)"},
+                               JobDefaults{"stress", 60.0, "a stress measurement"},
+                               JobDefaults{"contacts", 30.0, "a contact-network snapshot"},
+                               JobDefaults{"frames", 60.0, "a movie's frames"}}) {
+    const std::string p = std::string("slurm.") + j.stage + ".";
+    s.add(real(p + "minutes", j.minutes, "min", open_closed(0.0, 525600.0),
+               std::string("sbatch --time of the job of ") + j.what));
+    s.add(integer(p + "mem_mb", 2048, "MiB", closed(16, 16777216),
+                  std::string("sbatch --mem of the job of ") + j.what +
+                      " (the paper profile peaks near 300 MiB)"));
+    s.add(integer(p + "cpus", 0, "1", closed(0, 256),
+                  std::string("sbatch --cpus-per-task and threads of the job of ") + j.what +
+                      "; 0: run.threads"));
+  }
 
   s.add_rule([](const io::Config& c) -> std::vector<std::string> {
     std::vector<std::string> p;

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <regex>
 #include <iterator>
 #include <nlohmann/json.hpp>
 
@@ -116,15 +117,42 @@ TEST(Cli, SlurmDryRunAndNoSlurmFailFast) {
   Result dry =
       without_slurm("run " + kPaper + " --target pack --executor slurm --dry-run --cache " + cache);
   EXPECT_EQ(dry.code, 0) << dry.output;
-  EXPECT_TRUE(contains(dry.output, "slurm dry run: size (inputs cached: submitted at once)"))
+  // size runs on the submitting node; pack waits for it.
+  EXPECT_TRUE(contains(dry.output, "slurm dry run: size (computed on the submitting node)"))
       << dry.output;
-  EXPECT_TRUE(contains(dry.output, "slurm dry run: pack (submitted once size completed)"))
+  EXPECT_TRUE(contains(dry.output, "slurm dry run: pack (submitted once size completed"))
       << dry.output;
-  EXPECT_TRUE(contains(dry.output, "sbatch --parsable --job-name=gd-")) << dry.output;
-  EXPECT_TRUE(contains(dry.output, "2 job(s) would be submitted, none was")) << dry.output;
+  EXPECT_TRUE(contains(dry.output,
+                       "1 job(s) would be submitted, 1 task(s) computed on the submitting node; "
+                       "none was"))
+      << dry.output;
   EXPECT_FALSE(fs::exists(dir.path / "cache" / "size"));
   EXPECT_FALSE(fs::exists(dir.path / "cache" / "slurm"));
   EXPECT_EQ(sh("run " + kPaper + " --target size --dry-run --cache " + cache).code, 2);
+
+  // Three packings ready at once go as one array, with the stage's
+  // resources from the config (slurm.pack.*) and --sbatch-arg after them.
+  const std::string three = (dir.path / "three.yaml").string();
+  std::ofstream(three) << "extends: " << kPaper << "\nslurm:\n  pack:\n    minutes: 12.5\n"
+                       << "experiments:\n  packs:\n    target: pack\n    grid:\n"
+                       << "      pack.seed: [1, 2, 3]\n";
+  ASSERT_EQ(sh("run " + three + " --target size --cache " + cache).code, 0);
+  Result arr = without_slurm("run " + three + " --target packs --executor slurm --dry-run " +
+                             "--sbatch-arg=--qos=short --cache " + cache);
+  EXPECT_EQ(arr.code, 0) << arr.output;
+  EXPECT_TRUE(std::regex_search(
+      arr.output, std::regex("slurm dry run: pack, pack\\[pack.seed=2\\], "
+                             "pack\\[pack.seed=3\\] \\(inputs cached: submitted at once, as one "
+                             "array of 3\\)")))
+      << arr.output;
+  EXPECT_TRUE(std::regex_search(
+      arr.output,
+      std::regex("sbatch --parsable --job-name=gda-[0-9a-f]{16}-[0-9a-f]{6} --array=0-2 "
+                 "--output=/dev/null --cpus-per-task=1 --time=13 --mem=2048 '--qos=short' "
+                 "--wrap='set -- [0-9a-f]{64} ")))
+      << arr.output;
+  EXPECT_TRUE(contains(arr.output, "3 job(s) would be submitted, 0 task(s) computed")) << arr.output;
+  EXPECT_FALSE(fs::exists(dir.path / "cache" / "slurm"));
 }
 
 TEST(Cli, ConfigErrorExitsTwoAndWritesNothing) {

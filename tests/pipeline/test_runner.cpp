@@ -231,3 +231,46 @@ TEST(Runner, AnInputThatVanishesMidRunIsRecomputed) {
   EXPECT_NE(log.str().find("vanished from the cache; recomputing it"), std::string::npos)
       << log.str();
 }
+
+// The overall line counts what a run did; quiet keeps only what needs
+// attention (a failure) and drops the per-task and overall lines.
+TEST(Runner, TheOverallLineCountsTasksAndQuietShowsOnlyFailures) {
+  EXPECT_EQ(pipeline::overall_progress_line(3, 7, 1, 2, 0, 2, 65.0),
+            "granudrag: 3/7 tasks done (1 cached, 2 computed), 2 running, ETA 1m05s");
+  EXPECT_EQ(pipeline::overall_progress_line(7, 7, 1, 5, 1, 0, 3.0),
+            "granudrag: 7/7 tasks done (1 cached, 5 computed, 1 failed)");
+  EXPECT_EQ(pipeline::overall_progress_line(0, 2, 0, 0, 0, 1, -1.0),
+            "granudrag: 0/2 tasks done (0 cached, 0 computed), 1 running");
+
+  TempDir dir;
+  CountingStage a("overall_a", {}, {"scene.phi"});
+  CountingStage b("overall_b", {"overall_a"}, {"scene.D"});
+  auto resolve = [&](const std::string& n) -> const pipeline::Stage* {
+    return n == "overall_a" ? &a : n == "overall_b" ? &b : nullptr;
+  };
+  pipeline::TaskGraph g(resolve);
+  g.add(b, io::Config(model::paper_schema()));
+  pipeline::ArtifactStore store(dir.path);
+  pipeline::RunOptions opt;
+  {
+    std::ostringstream log;
+    {
+      pipeline::ProgressBoard board(log, false);
+      ASSERT_TRUE(pipeline::run_graph(g, store, opt, board).ok());
+    }
+    EXPECT_NE(log.str().find("overall_b: computed"), std::string::npos) << log.str();
+    EXPECT_NE(log.str().find("granudrag: 2/2 tasks done (0 cached, 2 computed) in "),
+              std::string::npos)
+        << log.str();
+  }
+  {
+    std::ostringstream log;
+    {
+      pipeline::ProgressBoard board(log, false);
+      board.set_quiet(true);
+      ASSERT_TRUE(pipeline::run_graph(g, store, opt, board).ok());
+      board.warn("a warning");
+    }
+    EXPECT_EQ(log.str(), "a warning\n");
+  }
+}

@@ -204,7 +204,19 @@ TEST_F(Slurm, SameArtifactsAsALocalRun) {
   const double slurm_s = seconds_since(t0);
   ASSERT_EQ(slurm.code, 0) << slurm.output;
   EXPECT_TRUE(contains(slurm.output, "5 task(s): 5 computed, 0 cached")) << slurm.output;
-  EXPECT_EQ(count_of(slurm.output, "submitted as SLURM job"), 5) << slurm.output;
+  // size on the submitting node; pack and equilibrate one job each; the two
+  // drags, ready together, one array of two.
+  EXPECT_EQ(count_of(slurm.output, "submitted as SLURM job"), 4) << slurm.output;
+  EXPECT_TRUE(std::regex_search(slurm.output,
+                                std::regex("size: computed .* \\(on the submitting node, ")))
+      << slurm.output;
+  EXPECT_TRUE(std::regex_search(slurm.output,
+                                std::regex("slurm: 2 drag tasks as array job [0-9]+ \\(gda-")))
+      << slurm.output;
+  EXPECT_TRUE(std::regex_search(slurm.output,
+                                std::regex("drag\\[drag.force=0.05\\]: submitted as SLURM job "
+                                           "[0-9]+_1 ")))
+      << slurm.output;
   EXPECT_TRUE(contains(slurm.output, "slurm: 0 pending (0 in the queue), 0 running, 5 done"))
       << slurm.output;
 
@@ -281,10 +293,13 @@ TEST_F(Slurm, FailedJobIsReportedWithItsIdAndLogAndBlocksItsDependents) {
   Result second = run_granudrag(slurm_run(fixed, "steady"));
   ASSERT_EQ(second.code, 0) << second.output;
   EXPECT_TRUE(contains(second.output, "5 task(s): 4 computed, 1 cached")) << second.output;
-  EXPECT_EQ(count_of(second.output, "submitted as SLURM job"), 4) << second.output;
-  for (const char* stage : {"pack", "equilibrate", "drag", "steady"})
+  EXPECT_EQ(count_of(second.output, "submitted as SLURM job"), 3) << second.output;
+  for (const char* stage : {"pack", "equilibrate", "drag"})
     EXPECT_TRUE(contains(second.output, std::string(stage) + ": submitted as SLURM job"))
         << second.output;
+  EXPECT_TRUE(std::regex_search(second.output,
+                                std::regex("steady: computed .* \\(on the submitting node, ")))
+      << second.output;
   EXPECT_TRUE(contains(second.output, "size: cached")) << second.output;
 }
 
@@ -314,16 +329,53 @@ TEST_F(Slurm, InterruptedSubmitterResumesWithoutComputingAnythingTwice) {
   // Every task was submitted exactly once over both runs, and every job log
   // says its job computed (none found the artifact already there).
   EXPECT_EQ(count_of(second.output, "submitted as SLURM job"), 0) << second.output;
-  EXPECT_EQ(count_of(first, "submitted as SLURM job"), 7) << first;
+  // size on the submitting node, the four drags as one array.
+  EXPECT_EQ(count_of(first, "submitted as SLURM job"), 6) << first;
+  EXPECT_EQ(count_of(first, "drag tasks as array job"), 1) << first;
   int logs = 0;
   for (const auto& f : fs::directory_iterator(cache / "slurm")) {
+    if (f.path().extension() != ".log") continue;  // the array's key list
     const std::string log = slurp(f.path());
     EXPECT_EQ(count_of(log, ": computed "), 1) << f.path() << "\n" << log;
     EXPECT_FALSE(contains(log, "already cached")) << f.path() << "\n" << log;
     ++logs;
   }
-  EXPECT_EQ(logs, 7);
+  EXPECT_EQ(logs, 6);
   EXPECT_EQ(artifacts(cache).size(), 7u);
+}
+
+// Two submitters of one sweep on one cache at once (two users, or a
+// resubmitted job of the submitter): both finish, each task's artifact is
+// the one a local run writes, and the second adopts or finds what the first
+// has, so no task is computed more than twice (both may submit a task that
+// neither saw queued yet; the writes are temp-file-and-rename, no lock).
+TEST_F(Slurm, TwoSubmittersOnOneCacheBothFinishWithTheLocalBytes) {
+  fs::path config = write_overlay(dir.path, "two", kShortDrag,
+                                  "experiments:\n  three:\n    target: steady\n    grid:\n"
+                                  "      drag.force: [0.02, 0.03, 0.05]\n");
+  const fs::path log_a = dir.path / "a.log", log_b = dir.path / "b.log";
+  pid_t a = granudrag_in_background(slurm_run(config, "three"), log_a);
+  ASSERT_TRUE(wait_until([&] { return contains(slurp(log_a), "submitted as SLURM job"); }, 60s))
+      << slurp(log_a);
+  pid_t b = granudrag_in_background(slurm_run(config, "three"), log_b);
+  EXPECT_EQ(wait_for_exit(a, 180s), 0) << slurp(log_a);
+  EXPECT_EQ(wait_for_exit(b, 180s), 0) << slurp(log_b);
+  const std::string out_b = slurp(log_b);
+  EXPECT_TRUE(contains(out_b, "already in the queue as SLURM job") || contains(out_b, ": cached"))
+      << out_b;
+
+  fs::path local_cache = dir.path / "local";
+  Result local = run_granudrag("run " + config.string() + " --target three --cache " +
+                               local_cache.string() + " --out " + (dir.path / "out").string());
+  ASSERT_EQ(local.code, 0) << local.output;
+  auto ours = artifacts(cache), theirs = artifacts(local_cache);
+  EXPECT_EQ(ours.size(), theirs.size());
+  for (const auto& [name, bytes] : theirs) {
+    ASSERT_TRUE(ours.count(name)) << name << " is missing from the shared cache";
+    EXPECT_TRUE(bytes == ours[name]) << name << " differs from the local run";
+  }
+  for (const auto& f : fs::recursive_directory_iterator(cache))
+    EXPECT_FALSE(contains(f.path().filename().string(), ".tmp.")) << f.path();
 }
 
 TEST_F(Slurm, CancelledJobIsACleanFailure) {
