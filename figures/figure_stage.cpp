@@ -21,7 +21,7 @@ Column& Table::add(std::string name, std::string unit, std::string description) 
 }
 
 Column& Table::add_coded(std::string name, std::string description,
-                        std::vector<std::string> levels) {
+                         std::vector<std::string> levels) {
   std::string legend;
   for (std::size_t i = 0; i < levels.size(); ++i)
     legend += (i ? ", " : "") + std::to_string(i) + " " + levels[i];

@@ -143,8 +143,8 @@ enum class Phase { Waiting, Queued, Running, Settled };
 
 struct Tracked {
   Phase phase = Phase::Waiting;
-  std::string job_name;  // its own job's, or its array's
-  std::string job_id;    // "123", or "123_4" for element 4 of array job 123
+  std::string job_name;                         // its own job's, or its array's
+  std::string job_id;                           // "123", or "123_4" for element 4 of array job 123
   std::optional<Clock::time_point> left_queue;  // when squeue stopped listing it
 };
 
@@ -348,8 +348,9 @@ void SlurmExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const 
     std::string cmd = "sbatch --parsable --job-name=" + job_name;
     std::string wrap;
     if (group.size() == 1) {
-      cmd += " --output=" + shell_quote(slurm_log_path(cache_root, t.stage->name(), t.key).string()) +
-             " --open-mode=truncate";
+      cmd +=
+          " --output=" + shell_quote(slurm_log_path(cache_root, t.stage->name(), t.key).string()) +
+          " --open-mode=truncate";
       wrap = "exec " + job_command(t, t.key, res.cpus);
     } else {
       cmd += " --array=0-" + std::to_string(group.size() - 1) + " --output=/dev/null";
@@ -543,9 +544,8 @@ void SlurmExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const 
                     ")");
         }
         if (group.size() > 1)
-          board.log("slurm: " + std::to_string(group.size()) + " " +
-                    group.front()->stage->name() + " tasks as array job " + *id + " (" +
-                    job_name + ")");
+          board.log("slurm: " + std::to_string(group.size()) + " " + group.front()->stage->name() +
+                    " tasks as array job " + *id + " (" + job_name + ")");
       } else {
         for (const Task* t : group) {
           TaskOutcome out;

@@ -262,7 +262,8 @@ void LocalExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const 
   const auto t_start = std::chrono::steady_clock::now();
   std::vector<bool> file_exists(n, false);
   for (std::size_t i = 0; i < n; ++i)
-    file_exists[i] = std::filesystem::exists(store.path_for(tasks[i]->stage->name(), tasks[i]->key));
+    file_exists[i] =
+        std::filesystem::exists(store.path_for(tasks[i]->stage->name(), tasks[i]->key));
   std::map<std::string, std::pair<double, int>> stage_seconds;  // sum, count of computed
   double all_seconds = 0;
   int all_computed = 0;
@@ -282,8 +283,8 @@ void LocalExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const 
       }
       eta = left / jobs_used;
     }
-    board.set_status(overall_progress_line(done_count, n, n_cached, n_computed, n_failed,
-                                           n_running, eta));
+    board.set_status(
+        overall_progress_line(done_count, n, n_cached, n_computed, n_failed, n_running, eta));
   };
 
   auto worker = [&] {
@@ -388,7 +389,8 @@ RunSummary run_graph(const TaskGraph& graph, ArtifactStore& store, const RunOpti
       const TaskOutcome& o = summary.outcomes[t->index];
       if (!t->stage->has_exports()) continue;
       if (o.kind != TaskOutcome::Kind::Cached && o.kind != TaskOutcome::Kind::Computed) continue;
-      auto data = store.load(t->stage->name(), t->key, [&](const std::string& w) { board.warn(w); });
+      auto data =
+          store.load(t->stage->name(), t->key, [&](const std::string& w) { board.warn(w); });
       if (!data) continue;
       for (const auto& f : t->stage->exports(*data)) {
         std::filesystem::path p = options.out_dir / f.name;

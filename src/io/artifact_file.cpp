@@ -380,9 +380,9 @@ void write_dimension_scales(hid_t file, const ArtifactData& data) {
                       data.dataset(coord).dims[0] == d.dims[axis] &&
                       data.dataset(coord).shape.size() == 1 &&
                       data.dataset(coord).shape[0] == d.shape[axis];
-      fail_if(!ok, "dataset " + name + ": dimension '" + d.dims[axis] +
-                       "' needs the coordinate " + coord + " (1-D, " +
-                       std::to_string(d.shape[axis]) + " values, dims {" + d.dims[axis] + "})");
+      fail_if(!ok, "dataset " + name + ": dimension '" + d.dims[axis] + "' needs the coordinate " +
+                       coord + " (1-D, " + std::to_string(d.shape[axis]) + " values, dims {" +
+                       d.dims[axis] + "})");
       Handle scale(H5Dopen2(file, coord.c_str(), H5P_DEFAULT), H5Dclose);
       fail_if(scale < 0 || H5DSattach_scale(ds, scale, static_cast<unsigned>(axis)) < 0,
               "cannot attach " + coord + " to " + name);
@@ -640,7 +640,9 @@ std::vector<std::uint8_t> artifact_file_bytes(const ArtifactData& data) {
   return image;
 }
 
-void set_fixed_length_strings_for_testing(bool fixed) { fixed_length_strings = fixed; }
+void set_fixed_length_strings_for_testing(bool fixed) {
+  fixed_length_strings = fixed;
+}
 
 void set_file_writer_for_testing(FileWriter writer) {
   file_writer() = writer ? std::move(writer) : [](int fd, const void* data, std::size_t n) {

@@ -57,7 +57,7 @@ struct Dataset {
   std::vector<std::uint64_t> shape;  // row-major; {} = scalar
   std::string unit;                  // e.g. "d", "sqrt(m/k_n)", "1"
   std::string description;
-  std::vector<std::string> dims;     // one name per axis, or {} (see set_dims)
+  std::vector<std::string> dims;  // one name per axis, or {} (see set_dims)
   std::size_t size() const {
     return kind == Kind::Float64 ? f64.size() : kind == Kind::Int64 ? i64.size() : bytes.size();
   }

@@ -7,9 +7,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <regex>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <regex>
 
 #include "test_support.h"
 
@@ -151,7 +151,8 @@ TEST(Cli, SlurmDryRunAndNoSlurmFailFast) {
                  "--output=/dev/null --cpus-per-task=1 --time=13 --mem=2048 '--qos=short' "
                  "--wrap='set -- [0-9a-f]{64} ")))
       << arr.output;
-  EXPECT_TRUE(contains(arr.output, "3 job(s) would be submitted, 0 task(s) computed")) << arr.output;
+  EXPECT_TRUE(contains(arr.output, "3 job(s) would be submitted, 0 task(s) computed"))
+      << arr.output;
   EXPECT_FALSE(fs::exists(dir.path / "cache" / "slurm"));
 }
 

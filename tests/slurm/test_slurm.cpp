@@ -207,8 +207,8 @@ TEST_F(Slurm, SameArtifactsAsALocalRun) {
   // size on the submitting node; pack and equilibrate one job each; the two
   // drags, ready together, one array of two.
   EXPECT_EQ(count_of(slurm.output, "submitted as SLURM job"), 4) << slurm.output;
-  EXPECT_TRUE(std::regex_search(slurm.output,
-                                std::regex("size: computed .* \\(on the submitting node, ")))
+  EXPECT_TRUE(
+      std::regex_search(slurm.output, std::regex("size: computed .* \\(on the submitting node, ")))
       << slurm.output;
   EXPECT_TRUE(std::regex_search(slurm.output,
                                 std::regex("slurm: 2 drag tasks as array job [0-9]+ \\(gda-")))
