@@ -14,6 +14,7 @@ extern "C" {
 
 #include <algorithm>
 #include <atomic>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
@@ -140,7 +141,9 @@ MovieWriter::MovieWriter(const std::string& path, int width, int height,
   m.yuv->width = m.enc_width;
   m.yuv->height = m.enc_height;
   check(av_frame_get_buffer(m.yuv, 0), "frame buffer");
-  m.padded.assign(std::size_t(m.enc_width) * std::size_t(m.enc_height) * 4, 255);
+  // Slack after the last row: the converter's vector loads may read a little
+  // past it, and what they read must not be whatever the heap held.
+  m.padded.assign(std::size_t(m.enc_width) * std::size_t(m.enc_height) * 4 + 256, 255);
 }
 
 MovieWriter::~MovieWriter() = default;
@@ -161,6 +164,13 @@ void MovieWriter::add(const Image& frame) {
     std::copy_n(frame.rgba.data() + std::size_t(y) * row, row,
                 m.padded.data() + std::size_t(y) * enc_row);
   check(av_frame_make_writable(m.yuv), "frame buffer");
+  // The planes whole, line padding included (a new buffer from
+  // make_writable is uninitialised), so that nothing the encoder could read
+  // depends on the heap.
+  for (int p = 0; p < 3; ++p) {
+    const int rows = p == 0 ? m.enc_height : (m.enc_height + 1) / 2;
+    std::memset(m.yuv->data[p], 0, std::size_t(m.yuv->linesize[p]) * std::size_t(rows));
+  }
   const std::uint8_t* src[1] = {m.padded.data()};
   const int src_stride[1] = {static_cast<int>(enc_row)};
   sws_scale(m.sws, src, src_stride, 0, m.enc_height, m.yuv->data, m.yuv->linesize);
