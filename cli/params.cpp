@@ -68,7 +68,11 @@ int cmd_params(std::ostream& out, bool markdown) {
   auto read_by = [&](const std::string& key) {
     std::string s;
     for (const auto& r : readers[key]) s += (s.empty() ? "" : ", ") + r;
-    return s.empty() ? std::string("(no stage)") : s;
+    if (!s.empty()) return s;
+    // Keys no stage reads enter no artifact key: the executors read them.
+    if (key.rfind("run.", 0) == 0) return std::string("(the runner)");
+    if (key.rfind("slurm.", 0) == 0) return std::string("(the SLURM executor)");
+    return std::string("(no stage)");
   };
   if (!markdown) {
     for (const io::ParamSpec& p : schema.specs()) {
