@@ -150,11 +150,15 @@ struct Tracked {
 
 }  // namespace
 
-std::string slurm_job_name(const std::string& key, const fs::path& cache_root) {
+std::string slurm_cache_tag(const fs::path& cache_root) {
   std::error_code ec;
   fs::path canonical = fs::weakly_canonical(fs::absolute(cache_root), ec);
   if (ec) canonical = fs::absolute(cache_root);
-  return "gd-" + key.substr(0, 16) + "-" + io::sha256_hex(canonical.string()).substr(0, 6);
+  return io::sha256_hex(canonical.string()).substr(0, 6);
+}
+
+std::string slurm_job_name(const std::string& key, const fs::path& cache_root) {
+  return "gd-" + key.substr(0, 16) + "-" + slurm_cache_tag(cache_root);
 }
 
 fs::path slurm_log_path(const fs::path& cache_root, const std::string& stage,
@@ -264,8 +268,7 @@ void SlurmExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const 
   }
   if (!options_.dry_run)
     fs::create_directories(cache_root / "slurm");  // sbatch --output needs the folder
-  const std::string own_name = slurm_job_name(std::string(64, '0'), cache_root);
-  const std::string tag = own_name.substr(own_name.rfind('-'));  // "-<cache tag>"
+  const std::string tag = "-" + slurm_cache_tag(cache_root);
   int adopted = 0;
   const auto queued_tasks = jobs_by_task(*queue, cache_root, tag);
   for (const auto& t : tasks) {
@@ -504,15 +507,7 @@ void SlurmExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const 
       if (t->stage->runs_on_submitter()) {
         // Cheap: computed here, through the same code as a local run.
         TaskOutcome out = compute_task(*t, graph, store, options, board, forced.count(i) > 0);
-        if (out.kind == TaskOutcome::Kind::Computed) {
-          char buf[64];
-          std::snprintf(buf, sizeof buf, " (on the submitting node, %.2f s)", out.seconds);
-          board.log(t->label + ": computed " + out.path.string() + buf);
-        } else if (out.kind == TaskOutcome::Kind::Cached && options.log_cached) {
-          board.log(t->label + ": cached  " + out.path.string());
-        } else if (out.kind == TaskOutcome::Kind::Failed) {
-          board.warn(t->label + ": FAILED: " + out.message);
-        }
+        log_outcome(board, *t, out, options, "on the submitting node, ");
         settle(i, out);
         continue;
       }

@@ -89,6 +89,9 @@ class SlurmExecutor final : public Executor {
   SlurmOptions options_;
 };
 
+// The 6 hex digits that tell this cache's jobs from another's: of the
+// SHA-256 of the cache folder's canonical path.
+std::string slurm_cache_tag(const std::filesystem::path& cache_root);
 // The job name of a task: "gd-<first 16 hex digits of key>-<6 of the cache tag>".
 std::string slurm_job_name(const std::string& key, const std::filesystem::path& cache_root);
 // The name of a job array of ready tasks of one stage:

@@ -243,6 +243,26 @@ TaskOutcome compute_task(const Task& t, const TaskGraph& graph, ArtifactStore& s
   return out;
 }
 
+void log_outcome(ProgressBoard& board, const Task& task, const TaskOutcome& out,
+                 const RunOptions& options, const std::string& where) {
+  switch (out.kind) {
+    case TaskOutcome::Kind::Cached:
+      if (options.log_cached) board.log(task.label + ": cached  " + out.path.string());
+      break;
+    case TaskOutcome::Kind::Computed: {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.2f s)", out.seconds);
+      board.log(task.label + ": computed " + out.path.string() + " (" + where + buf);
+      break;
+    }
+    case TaskOutcome::Kind::Failed:
+      board.warn(task.label + ": FAILED: " + out.message);
+      break;
+    case TaskOutcome::Kind::Skipped:
+      break;
+  }
+}
+
 void LocalExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const RunOptions& options,
                             ProgressBoard& board, std::vector<TaskOutcome>& outcomes) {
   const auto& tasks = graph.tasks();
@@ -317,22 +337,7 @@ void LocalExecutor::execute(const TaskGraph& graph, ArtifactStore& store, const 
       lock.unlock();
       TaskOutcome out = compute_task(*tasks[i], graph, store, options, board, forced.count(i) > 0);
       const Task& t = *tasks[i];
-      switch (out.kind) {
-        case TaskOutcome::Kind::Cached:
-          if (options.log_cached) board.log(t.label + ": cached  " + out.path.string());
-          break;
-        case TaskOutcome::Kind::Computed: {
-          char buf[64];
-          std::snprintf(buf, sizeof buf, " (%.2f s)", out.seconds);
-          board.log(t.label + ": computed " + out.path.string() + buf);
-          break;
-        }
-        case TaskOutcome::Kind::Failed:
-          board.warn(t.label + ": FAILED: " + out.message);
-          break;
-        case TaskOutcome::Kind::Skipped:
-          break;
-      }
+      log_outcome(board, t, out, options);
       lock.lock();
       outcomes[i] = out;
       finished[i] = true;

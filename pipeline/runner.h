@@ -72,6 +72,12 @@ std::set<std::size_t> forced_tasks(const TaskGraph& graph, const std::set<std::s
 TaskOutcome compute_task(const Task& task, const TaskGraph& graph, ArtifactStore& store,
                          const RunOptions& options, ProgressBoard& board, bool forced);
 
+// The board's line for what compute_task did: "<label>: computed <path>
+// (<where>1.23 s)", "cached  <path>" (when options.log_cached), or a
+// warning "FAILED: <message>". `where` names where it ran ("" here).
+void log_outcome(ProgressBoard& board, const Task& task, const TaskOutcome& out,
+                 const RunOptions& options, const std::string& where = "");
+
 // Status of each task without running anything.
 struct TaskStatus {
   enum class State { Cached, Missing, Stale, Corrupt };

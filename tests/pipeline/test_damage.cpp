@@ -13,6 +13,7 @@
 #include <cerrno>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <random>
 
@@ -101,7 +102,13 @@ TEST(Damage, EveryBitFlipIsRefusedBeforeHdf5AndTheNextRunHeals) {
   EXPECT_TRUE(slurp(pack_path) == pack_bytes);
 }
 
-TEST(Damage, AnArtifactWithoutTheChecksumBlockIsReadAndRewrittenWithOne) {
+namespace {
+
+// A size artifact of the ci scene turned into an older form by `make_older`
+// (given its path and current bytes) is valid, loads, and is rewritten to
+// the current bytes.
+void expect_older_form_is_rewritten(
+    const std::function<void(const fs::path&, const std::string&)>& make_older) {
   TempDir dir;
   const io::Config cfg = granudrag::testing::ci_config();
   auto g = pipeline::TaskGraph::build(cfg, {"size"});
@@ -110,30 +117,28 @@ TEST(Damage, AnArtifactWithoutTheChecksumBlockIsReadAndRewrittenWithOne) {
   const pipeline::Task* size = g.find_by_label("size");
   const fs::path p = store.path_for("size", size->key);
   const std::string current = slurp(p);
-  // The older form: the HDF5 file alone (what follows the 512-byte block).
-  spit(p, current.substr(512));
+  make_older(p, current);
+  ASSERT_FALSE(slurp(p) == current);
   EXPECT_EQ(store.check("size", size->key), pipeline::ArtifactState::Valid);
   ASSERT_TRUE(store.load("size", size->key));
   EXPECT_TRUE(slurp(p) == current);
 }
 
+}  // namespace
+
+TEST(Damage, AnArtifactWithoutTheChecksumBlockIsReadAndRewrittenWithOne) {
+  // The older form: the HDF5 file alone (what follows the 512-byte block).
+  expect_older_form_is_rewritten(
+      [](const fs::path& p, const std::string& current) { spit(p, current.substr(512)); });
+}
+
 TEST(Damage, AnArtifactWithFixedLengthStringsIsReadAndRewrittenInTheCurrentForm) {
-  TempDir dir;
-  const io::Config cfg = granudrag::testing::ci_config();
-  auto g = pipeline::TaskGraph::build(cfg, {"size"});
-  ASSERT_TRUE(granudrag::testing::run_quietly(g, dir.path, 1).ok());
-  pipeline::ArtifactStore store(dir.path);
-  const pipeline::Task* size = g.find_by_label("size");
-  const fs::path p = store.path_for("size", size->key);
-  const std::string current = slurp(p);
   // The older form: the same content with fixed-length string attributes.
-  io::set_fixed_length_strings_for_testing(true);
-  io::write_artifact_file(p.string(), io::read_artifact_file(p.string()));
-  io::set_fixed_length_strings_for_testing(false);
-  ASSERT_FALSE(slurp(p) == current);
-  EXPECT_EQ(store.check("size", size->key), pipeline::ArtifactState::Valid);
-  ASSERT_TRUE(store.load("size", size->key));
-  EXPECT_TRUE(slurp(p) == current);
+  expect_older_form_is_rewritten([](const fs::path& p, const std::string&) {
+    io::set_fixed_length_strings_for_testing(true);
+    io::write_artifact_file(p.string(), io::read_artifact_file(p.string()));
+    io::set_fixed_length_strings_for_testing(false);
+  });
 }
 
 TEST(Damage, AFileThatIsNotAnArtifactIsRefusedWithItsReason) {

@@ -174,10 +174,7 @@ class Slurm : public ::testing::Test {
       if (name.size() > tag.size() && name.compare(name.size() - tag.size(), tag.size(), tag) == 0)
         sh("scancel " + id);
   }
-  std::string pipeline_tag() const {
-    std::string name = granudrag::pipeline::slurm_job_name(std::string(64, '0'), cache);
-    return name.substr(name.rfind('-'));
-  }
+  std::string pipeline_tag() const { return "-" + granudrag::pipeline::slurm_cache_tag(cache); }
   std::string slurm_run(const fs::path& config, const std::string& target,
                         const std::string& more = "") const {
     return "run " + config.string() + " --target " + target + " --cache " + cache.string() +
