@@ -25,6 +25,9 @@ const pipeline::Stage& figresid_stage();
 const pipeline::Stage& figfyd_stage();
 const pipeline::Stage& figchain_stage();
 const pipeline::Stage& movie_stage();
+// Beyond the paper's questions (configs/extensions.yaml, docs/extensions.md).
+const pipeline::Stage& figbox_stage();
+const pipeline::Stage& figgap_stage();
 
 // Every figure stage, in figure order.
 const std::vector<const pipeline::Stage*>& figure_stages();

@@ -256,6 +256,11 @@ io::Schema build() {
   s.add(real("figchain.force_scale", 0.0, "k_n d", closed(0.0, 0.5),
              "normal force drawn figchain.max_width wide (linear below, capped above); 0: the "
              "largest normal force over the panels"));
+  s.add(real("figbox.height", 6.6, "in", open_closed(0.0, 20.0),
+             "height of the box-size figure (three panels: F_Y, V, strip widths against Lx)"));
+  s.add(real("figgap.width", 7.0, "in", open_closed(0.0, 20.0),
+             "width of the gap figure (two rows of three panels: a page, not a column)"));
+  s.add(real("figgap.height", 4.6, "in", open_closed(0.0, 20.0), "height of the gap figure"));
   s.add(real("figlift.height", 4.8, "in", open_closed(0.0, 20.0),
              "height of the lift figure (two panels: spacing, then packing fraction)"));
   // --- figures 5-9 (the stresses of the first stress_fields point; sigma* = sigma/(F_drag/(pi d)))
