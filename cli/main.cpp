@@ -314,7 +314,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> targets, force;
   int jobs = 1, threads = 0;
   run->add_option("config", common.config, "configuration file (YAML)")->required();
-  run->add_option("--target", targets, "stage to compute (repeatable; default: all)");
+  run->add_option("--target", targets,
+                  "stage or experiment to compute (repeatable; default: the config's targets: "
+                  "list, else every experiment and figure)");
   run->add_option("--jobs,-j", jobs, "independent tasks run at once")->check(CLI::Range(1, 256));
   run->add_option("--threads", threads, "threads per task (overrides run.threads)")
       ->check(CLI::Range(1, 256));
@@ -357,7 +359,8 @@ int main(int argc, char** argv) {
   auto* status =
       app.add_subcommand("status", "list every task as cached, missing, stale or corrupt, and why");
   status->add_option("config", common.config, "configuration file (YAML)")->required();
-  status->add_option("--target", targets, "stage to report (repeatable; default: all)");
+  status->add_option("--target", targets,
+                     "stage or experiment to report (repeatable; default: as run)");
   status->add_option("--cache", common.cache, "cache folder (default $GRANUDRAG_CACHE or ./cache)");
   bool status_json = false;
   status->add_flag("--json", status_json, "machine-readable output");

@@ -89,3 +89,44 @@ experiments:
         seeds: 2
         frames: 4
         frame_interval: 5.0
+  # The extensions study (configs/extensions.yaml) in miniature, for its
+  # figures' regression: the Lx = 31d boxes of both families beside the base
+  # box (its search is fig4_yield's), one short speed run, two gaps.
+  box_yield_nu:
+    target: yield
+    fixed:
+      scene:
+        Delta: 15.0
+      drag:
+        min_time: 1000.0
+        max_time: 4000.0
+      yield:
+        relative_width: 0.5
+        max_probes: 4
+    grid:
+      scene.N: [1000, 4000]
+  box_yield_ly31:
+    target: yield
+    fixed:
+      scene: {Delta: 15.0, N: 2000, aspect_ratio: 3.0}
+      drag: {min_time: 1000.0, max_time: 4000.0}
+      yield: {relative_width: 0.5, max_probes: 4}
+  box_steady_nu:
+    target: steady
+    fixed:
+      scene: {Delta: 15.0}
+    grid:
+      scene.N: [1000]
+      drag.force: [0.05]
+  gap_rigid:               # Delta = 20d: the fig2_delta point
+    target: steady
+    grid:
+      scene.Delta: [11.0, 20.0]
+      drag.force: [0.05]
+  gap_independent:
+    target: steady
+    fixed:
+      intruder: {motion: independent}
+    grid:
+      scene.Delta: [11.0]
+      drag.force: [0.05]

@@ -1,10 +1,11 @@
-# Beyond the paper (docs/extensions.md): the physics of paper.yaml, three
-# questions the paper leaves open. Run it with `make extensions`, which asks
-# for the study's two figures (figbox, figgap) and so computes exactly the
-# experiments below; the paper's own experiments, inherited from paper.yaml,
-# are not run. Points shared with paper.yaml (the Lx = 62 d yield searches,
+# Beyond the paper (docs/extensions.md): the physics of paper.yaml, two
+# questions the paper leaves open. `make extensions` (or `granudrag run
+# configs/extensions.yaml`) computes the study's two figures, figbox and
+# figgap (`targets:` below), and so exactly the experiments below; the
+# paper's own experiments, inherited from paper.yaml, are not run. Points shared with paper.yaml (the Lx = 62 d yield searches,
 # the rigid gaps of fig2_delta) are the same tasks and come from its cache.
 extends: paper.yaml
+targets: [figbox, figgap]
 
 # ---------------------------------------------------------------- 1. the box
 # F_Y and V(F) against the box width Lx (the drag direction, periodic), at

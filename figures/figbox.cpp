@@ -93,6 +93,11 @@ class FigBoxStage final : public FigureStage {
     return out;
   }
 
+  // Drawn only for a config that has the study's experiments.
+  bool in_default_run(const io::Config& config) const override {
+    return !figure_inputs(config).empty();
+  }
+
   FigureOutput make(const pipeline::StageContext& ctx) const override {
     const PageStyle page = page_style(ctx);
     const double mu_b = ctx.real("bottom.mu_b"), g = ctx.real("bottom.g");
@@ -267,7 +272,11 @@ class FigBoxStage final : public FigureStage {
     const double lx_lo = lxs.empty() ? 20.0 : *lxs.begin() / 1.3;
     const double lx_hi = lxs.empty() ? 300.0 : *lxs.rbegin() * 1.3;
     std::vector<Tick> lx_ticks;
-    for (double lx : lxs) lx_ticks.push_back({lx, number_text(lx), true});
+    // One labelled tick per box size: the two families' integer Lx of one
+    // nominal size (31 and 32) share the first one's tick.
+    for (double lx : lxs)
+      if (lx_ticks.empty() || lx > 1.1 * lx_ticks.back().value)
+        lx_ticks.push_back({lx, number_text(lx), true});
     const Marker fam_marker[2] = {{MarkerShape::circle, 4.5, colors::blue, false},
                                   {MarkerShape::square, 4.2, colors::red, false}};
     const std::string fam_label[2] = {"\\nu = Ly/Lx = " + number_text(base_nu),

@@ -92,6 +92,11 @@ class FigGapStage final : public FigureStage {
     return out;
   }
 
+  // Drawn only for a config that has the study's experiments.
+  bool in_default_run(const io::Config& config) const override {
+    return !figure_inputs(config).empty();
+  }
+
   FigureOutput make(const pipeline::StageContext& ctx) const override {
     const double D = ctx.real("scene.D");
     struct Run {

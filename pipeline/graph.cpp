@@ -99,6 +99,14 @@ Task& TaskGraph::add(const Stage& stage, const io::Config& config) {
 }
 
 TaskGraph TaskGraph::build(const io::Config& config, const std::vector<std::string>& targets) {
+  // No target named: the config's own `targets:` list, if it has one.
+  if (targets.empty() && !config.default_targets().empty()) {
+    try {
+      return build(config, config.default_targets());
+    } catch (const UnknownTarget& e) {
+      throw UnknownTarget(config.default_targets_location().str() + ": targets: " + e.what());
+    }
+  }
   TaskGraph g;
   g.set_base(config);
   // Experiments first: an unknown target stage is a configuration error.
@@ -124,7 +132,7 @@ TaskGraph TaskGraph::build(const io::Config& config, const std::vector<std::stri
       any = true;
     }
     for (const Stage* s : all_stages())
-      if (s->has_exports()) {
+      if (s->has_exports() && s->in_default_run(config)) {
         g.add(*s, config);
         any = true;
       }
@@ -137,7 +145,7 @@ TaskGraph TaskGraph::build(const io::Config& config, const std::vector<std::stri
     if (name == "figures" && !find_stage(name) && !config.experiments().count(name)) {
       // Every stage that publishes files: the figures and the movie.
       for (const Stage* s : all_stages())
-        if (s->has_exports()) g.add(*s, config);
+        if (s->has_exports() && s->in_default_run(config)) g.add(*s, config);
       continue;
     }
     if (const Stage* s = find_stage(name)) {

@@ -25,6 +25,7 @@
 #include <map>
 #include <numbers>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <tuple>
 
@@ -382,9 +383,13 @@ class ReportBuilder {
     // search's bracket (a few per cent) is narrower than the packings' spread.
     ReportRow& d = add("yield.delta_independent", "F_Y nearly independent of Δ (yield searches)",
                        "almost unchanged for Δ (Sec. 3.1, Fig. 2)", kNoValue, n);
+    // The searches of the paper's yield experiments only: other studies'
+    // searches (the extensions' boxes) are other boxes, not other Delta.
     std::map<double, std::vector<const Task*>> by_mu_b;  // yield tasks of every Delta
-    for (const auto& t : graph_.tasks())
-      if (t->stage->name() == "yield") by_mu_b[t->config.real("bottom.mu_b")].push_back(t.get());
+    std::set<const Task*> seen;
+    for (const char* e : {"fig4_yield", "yield_delta", "yield_seeds"})
+      for (const Task* t : experiment(e, "yield"))
+        if (seen.insert(t).second) by_mu_b[t->config.real("bottom.mu_b")].push_back(t);
     const auto base_seed = config_.integer("pack.seed");
     bool several = false;
     for (auto& [mu_b, ts] : by_mu_b) {

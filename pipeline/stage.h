@@ -147,6 +147,10 @@ class Stage {
   // Files published from this stage's artifact (default: none).
   virtual bool has_exports() const { return false; }
   virtual std::vector<ExportFile> exports(const io::ArtifactData&) const { return {}; }
+  // Whether a run that names no target (or the target "figures") computes
+  // this exporting stage for `config`: a figure of a study the config does
+  // not contain (no input) is left out rather than drawn empty.
+  virtual bool in_default_run(const io::Config&) const { return true; }
 };
 
 // A stage whose inputs are found while it runs: a search that asks for one

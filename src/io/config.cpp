@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -413,7 +414,9 @@ struct Loader {
   std::vector<std::string> problems;
   std::set<std::string> visiting;
   std::vector<std::string> files;
-  std::map<std::string, Experiment> experiments;  // merged by name, later files win
+  std::map<std::string, Experiment> experiments;    // merged by name, later files win
+  std::optional<std::vector<std::string>> targets;  // the outermost file's list
+  SourceLocation targets_location;
   bool allow_empty_text = false;  // parse_config: text built in memory may be empty (defaults)
   // Problems with a key's value, by key, so that a file extending the one
   // with the problem and setting the same key can be named beside it.
@@ -635,7 +638,7 @@ struct Loader {
         continue;
       }
       std::string key = prefix.empty() ? k.Scalar() : prefix + "." + k.Scalar();
-      if (prefix.empty() && (key == "extends" || key == "experiments"))
+      if (prefix.empty() && (key == "extends" || key == "experiments" || key == "targets"))
         continue;  // handled by load_text()
       const ParamSpec* spec = schema.find(key);
       if (!spec) {
@@ -720,6 +723,25 @@ struct Loader {
             " sets it to " + canonical_text(it->second.value) +
             ", but the base must be valid on "
             "its own)";
+    if (auto tg = root["targets"]) {
+      std::vector<std::string> names;
+      bool ok = tg.IsSequence() && tg.size() > 0;
+      if (ok)
+        for (const auto& el : tg) {
+          if (!el.IsScalar() || el.Scalar().empty()) {
+            ok = false;
+            break;
+          }
+          names.push_back(el.Scalar());
+        }
+      if (!ok) {
+        problems.push_back(at(name, tg).str() +
+                           ": targets must be a non-empty list of stage or experiment names");
+      } else {
+        targets = std::move(names);
+        targets_location = at(name, tg);
+      }
+    }
     if (auto ex = root["experiments"]) {
       std::map<std::string, Experiment> mine;
       read_experiments(ex, name, mine);
@@ -797,6 +819,10 @@ Config load_config(const std::string& path, const Schema& schema) {
   }
   c.files_ = loader.files;
   c.experiments_ = loader.experiments;
+  if (loader.targets) {
+    c.default_targets_ = *loader.targets;
+    c.default_targets_location_ = loader.targets_location;
+  }
   auto problems = run_rules(c);
   if (!problems.empty()) throw ConfigError(problems);
   return c;
@@ -814,6 +840,10 @@ Config parse_config(const std::string& text, const std::string& name, const Sche
   }
   c.files_ = {name};
   c.experiments_ = loader.experiments;
+  if (loader.targets) {
+    c.default_targets_ = *loader.targets;
+    c.default_targets_location_ = loader.targets_location;
+  }
   auto problems = run_rules(c);
   if (!problems.empty()) throw ConfigError(problems);
   return c;

@@ -139,6 +139,12 @@ class Config {
 
   const std::map<std::string, Value>& values() const { return values_; }
   const std::map<std::string, Experiment>& experiments() const { return experiments_; }
+  // The top-level `targets:` list: what `run` and `status` compute when no
+  // target is named on the command line (stages, experiments, "figures");
+  // empty: every experiment and every figure. A file that extends another
+  // replaces its list.
+  const std::vector<std::string>& default_targets() const { return default_targets_; }
+  const SourceLocation& default_targets_location() const { return default_targets_location_; }
   const Schema& schema() const { return *schema_; }
   // The files this config was read from, outermost last.
   const std::vector<std::string>& files() const { return files_; }
@@ -151,6 +157,8 @@ class Config {
   std::map<std::string, Value> values_;
   std::map<std::string, SourceLocation> locations_;
   std::map<std::string, Experiment> experiments_;
+  std::vector<std::string> default_targets_;
+  SourceLocation default_targets_location_;
   std::vector<std::string> files_;
 };
 

@@ -17,7 +17,11 @@ using namespace granudrag::figures;
 
 namespace {
 
+using granudrag::testing::color_distance;
+using granudrag::testing::coord;
+using granudrag::testing::nearest_color;
 using granudrag::testing::NullProgress;
+using granudrag::testing::run_stage;
 
 const char* kConfig = R"(
 figures:
@@ -79,34 +83,6 @@ io::ArtifactData yield(double lo, double hi) {
   return d;
 }
 
-// A numeric coordinate of a sweep-point input, or `fallback`.
-double coord(const pipeline::StageInput& in, const std::string& key, double fallback) {
-  auto it = in.overrides.find(key);
-  if (it == in.overrides.end()) return fallback;
-  if (const auto* i = std::get_if<std::int64_t>(&it->second)) return static_cast<double>(*i);
-  return std::get<double>(it->second);
-}
-
-// Runs `stage` on synthetic inputs made by `make(input)` for each input.
-pipeline::StageResult run_stage(
-    const pipeline::Stage& stage, const io::Config& cfg,
-    const std::function<io::ArtifactData(const pipeline::StageInput&)>& make,
-    std::vector<std::string>* names = nullptr) {
-  static std::vector<std::unique_ptr<io::ArtifactData>> keep;
-  std::map<std::string, const io::ArtifactData*> inputs;
-  std::vector<std::string> order;
-  for (const auto& in : stage.inputs(cfg)) {
-    keep.push_back(std::make_unique<io::ArtifactData>(make(in)));
-    inputs[in.name] = keep.back().get();
-    order.push_back(in.name);
-    if (names) names->push_back(in.name);
-  }
-  NullProgress progress;
-  pipeline::StageContext ctx(stage, cfg, inputs, progress, 1);
-  ctx.set_input_names(order);
-  return stage.run(ctx);
-}
-
 io::ArtifactData fig2_input(const pipeline::StageInput& in) {
   const double F = coord(in, "drag.force", 0), Delta = coord(in, "scene.Delta", 20);
   if (coord(in, "scene.N_intruder", 2) == 1)
@@ -114,22 +90,6 @@ io::ArtifactData fig2_input(const pipeline::StageInput& in) {
   if (Delta == 15)
     return F < 0.03 ? steady(F, 1e-4, 5e-5, "stuck") : steady(F, 0.010, 0.001, "moving");
   return F < 0.03 ? steady(F, 0.002, 0.0015, "creeping") : steady(F, 0.012, 0.001, "moving");
-}
-
-double color_distance(const render::Image& im, int x, int y, render::Color c) {
-  const std::uint8_t* px = im.pixel(x, y);
-  return std::abs(px[0] - c.r * 255.0) + std::abs(px[1] - c.g * 255.0) +
-         std::abs(px[2] - c.b * 255.0);
-}
-
-// Smallest colour distance to `c` within +-r px of `at`.
-double nearest_color(const render::Image& im, render::Vec2 at, int r, render::Color c) {
-  double best = 1e9;
-  for (int y = int(at.y) - r; y <= int(at.y) + r; ++y)
-    for (int x = int(at.x) - r; x <= int(at.x) + r; ++x)
-      if (x >= 0 && y >= 0 && x < im.width && y < im.height)
-        best = std::min(best, color_distance(im, x, y, c));
-  return best;
 }
 
 }  // namespace

@@ -124,9 +124,12 @@ class ReportOnHandMadeCache : public ::testing::Test {
   void SetUp() override {
     graph = TaskGraph::build(config, {});
     size = &graph.add(*find_stage("size"), config);
-    // The fig4 search (Delta = 15d); yield_delta adds one at 20d.
-    yield = find_task(graph, "yield",
-                      [](const io::Config& c) { return c.real("scene.Delta") == 15.0; });
+    // The fig4 search (Delta = 15d, the paper's box); yield_delta adds one at
+    // 20d, the extensions' box_yield_* others in other boxes.
+    yield = find_task(graph, "yield", [](const io::Config& c) {
+      return c.real("scene.Delta") == 15.0 && c.integer("scene.N") == 4000 &&
+             c.real("scene.aspect_ratio") == 1.5;
+    });
     auto two_intruders_at = [](double phi, double force) {
       return [=](const io::Config& c) {
         return c.integer("scene.N_intruder") == 2 && c.real("scene.Delta") == 20.0 &&
@@ -539,6 +542,8 @@ TEST(ReportSeeds, YieldForceOverPackingsWithItsSpread) {
   int saved = 0;
   for (const auto& t : g.tasks()) {
     if (t->stage->name() != "yield" || t->config.real("scene.Delta") != 15.0) continue;
+    if (t->config.integer("scene.N") != 4000 || t->config.real("scene.aspect_ratio") != 1.5)
+      continue;  // the extensions' boxes (box_yield_*)
     const std::int64_t seed = t->config.integer("pack.seed");
     if (seed < 1 || seed > 3) continue;
     const double f = midpoints[seed - 1];
@@ -596,6 +601,8 @@ TEST(ReportSeeds, DeltaIndependenceIsHeldAgainstThePackingsSpread) {
     int saved = 0;
     for (const auto& t : g.tasks()) {
       if (t->stage->name() != "yield" || t->config.real("bottom.mu_b") != 0.2) continue;
+      if (t->config.integer("scene.N") != 4000 || t->config.real("scene.aspect_ratio") != 1.5)
+        continue;  // the extensions' boxes (box_yield_*)
       const double delta = t->config.real("scene.Delta");
       const std::int64_t seed = t->config.integer("pack.seed");
       double f = 0;

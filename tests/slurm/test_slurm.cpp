@@ -240,7 +240,7 @@ TEST_F(Slurm, SameArtifactsAsALocalRun) {
   EXPECT_EQ(count_of(again.output, "submitted as SLURM job"), 0) << again.output;
 }
 
-// The whole ci profile (53 tasks: packings, drag runs, a yield search, the
+// The whole ci profile (74 tasks: packings, drag runs, yield searches, the
 // stress fit and every figure) through SLURM gives the same artifacts, key
 // for key and byte for byte, as the local run the paper tier makes
 // (paper.ci_profile, a fixture of this test too).
@@ -252,9 +252,9 @@ TEST_F(Slurm, CiProfileIsBitIdenticalToTheLocalRun) {
                            (dir.path / "out").string() +
                            " --executor slurm --max-jobs 2 --poll-interval 0.5");
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_TRUE(contains(r.output, "53 task(s): 53 computed, 0 cached")) << r.output;
+  EXPECT_TRUE(contains(r.output, "74 task(s): 74 computed, 0 cached")) << r.output;
   std::printf("ci profile through SLURM (2 jobs at a time): %.1f s\n", seconds_since(t0));
-  // The 53 tasks and the yield search's probes (drag and steady artifacts).
+  // The 74 tasks and the yield search's probes (drag and steady artifacts).
   const auto ours = artifacts(cache);
   ASSERT_GT(ours.size(), 43u);
   for (const auto& [name, bytes] : ours) {
