@@ -113,6 +113,7 @@ class FigBoxStage final : public FigureStage {
       double F = NAN, F_Y = NAN, F_lo = NAN, F_hi = NAN, w_Y = NAN;
       double V = NAN, V_error = NAN, carried = NAN, w = NAN;
       int state = 2;
+      int creeping = 0;  // probes that ended on max_time still creeping, counted as moving
       std::string status;
     };
     std::vector<Run> runs;
@@ -144,6 +145,8 @@ class FigBoxStage final : public FigureStage {
         r.F_lo = y.scalar("F_lo");
         r.F_hi = y.scalar("F_hi");
         r.status = y.attribute("status");
+        if (y.has("probes_creeping_on_max_time"))
+          r.creeping = int(y.scalar_int("probes_creeping_on_max_time"));
         r.w_Y = analysis::strip_width(r.F_Y / (mu_b * g), r.density, r.Lx);
       } else {
         const io::ArtifactData& st = ctx.input(name);
@@ -192,6 +195,8 @@ class FigBoxStage final : public FigureStage {
     t.add("F_hi", "k_n d", "smallest force at which it moved");
     t.add("F_Y_over_mu_b_m_g", "1", "F_Y / (mu_b m g), m the small-disk mass");
     t.add("strip_width_yield", "d", "w_Y = F_Y / (mu_b g rho Lx)");
+    t.add("creeping_probes", "1",
+          "probes of the search still creeping at drag.max_time, counted as moving (open grey)");
     t.add_coded("state", "steady state of the run", {"stuck", "creeping", "moving"});
     t.add("V", "d/sqrt(m/k_n)", "steady speed (0 for a stuck run)");
     t.add("V_error", "d/sqrt(m/k_n)", "standard error of V");
@@ -199,9 +204,26 @@ class FigBoxStage final : public FigureStage {
     t.add("strip_width", "d", "carried_mass / (rho Lx)");
     t.add("bed_density", "m/d^2", "rho: mobile mass over the box area left by the intruders");
     for (const Run& r : runs)
-      t.row({double(r.family), r.is_yield ? 0.0 : 1.0, r.N, r.nu, r.Lx, r.Ly, r.seed, r.F, r.F_Y,
-             r.F_lo, r.F_hi, r.F_Y / unit, r.w_Y, r.is_yield ? NAN : double(r.state), r.V,
-             r.V_error, r.carried, r.w, r.density});
+      t.row({double(r.family),
+             r.is_yield ? 0.0 : 1.0,
+             r.N,
+             r.nu,
+             r.Lx,
+             r.Ly,
+             r.seed,
+             r.F,
+             r.F_Y,
+             r.F_lo,
+             r.F_hi,
+             r.F_Y / unit,
+             r.w_Y,
+             r.is_yield ? double(r.creeping) : NAN,
+             r.is_yield ? NAN : double(r.state),
+             r.V,
+             r.V_error,
+             r.carried,
+             r.w,
+             r.density});
 
     // Aggregates per family and box (and force).
     struct Agg {
@@ -313,13 +335,17 @@ class FigBoxStage final : public FigureStage {
 
     // (a) F_Y / (mu_b m g)
     {
-      std::vector<double> sx, sy, slo, shi, all_y;
+      std::vector<double> sx, sy, slo, shi, cx, cy;
       for (const Run& r : runs)
         if (r.is_yield && std::isfinite(r.F_Y) && !(r.family == 1 && r.base)) {
           sx.push_back(shift(r.Lx, r.family) * (1.0 + 0.012 * (r.seed - 2.0)));
           sy.push_back(r.F_Y / unit);
           slo.push_back(r.F_lo / unit);
           shi.push_back(r.F_hi / unit);
+          if (r.creeping > 0) {
+            cx.push_back(sx.back());
+            cy.push_back(sy.back());
+          }
         }
       const double base_mean = [&]() -> double {
         for (const auto& a : ratio[0])
@@ -352,6 +378,10 @@ class FigBoxStage final : public FigureStage {
       Marker seed{MarkerShape::circle, 2.2, colors::gray, true};
       p.error_bars(sx, slo, shi, sb);
       p.markers(sx, sy, seed);
+      Marker creeping_seed = seed;
+      creeping_seed.filled = false;
+      creeping_seed.size = 3.2;
+      p.markers(cx, cy, creeping_seed);
       std::vector<LegendEntry> legend;
       for (int fam = 0; fam < 2; ++fam) {
         std::vector<double> x, y, l, u;
@@ -370,6 +400,9 @@ class FigBoxStage final : public FigureStage {
       }
       p.draw_axes();
       legend.push_back({"one packing (bar: its bracket)", seed, std::nullopt});
+      if (!cx.empty())
+        legend.push_back(
+            {"open: a probe creeping at max_time counted as moving", creeping_seed, std::nullopt});
       legend.push_back({"9.2\\times10^{2} (paper, Fig. 4)", std::nullopt, dashed});
       if (std::isfinite(base_mean)) legend.push_back({"\\propto L_x", std::nullopt, dotted});
       p.legend(legend, Corner::top_left);
