@@ -75,7 +75,7 @@ MeanError mean_error(const std::vector<double>& v) {
 class FigBoxStage final : public FigureStage {
  public:
   std::string name() const override { return "figbox"; }
-  int version() const override { return 1; }
+  int version() const override { return 2; }
   std::string description() const override {
     return "F_Y/(mu_b m g), V and the carried strip against the box width Lx (two box families)";
   }

@@ -78,7 +78,7 @@ int sign_of(const Stat& s) {
 class FigGapStage final : public FigureStage {
  public:
   std::string name() const override { return "figgap"; }
-  int version() const override { return 1; }
+  int version() const override { return 2; }
   std::string description() const override {
     return "lift sign, L/F, V and the gap's packing and contact pushes against Delta - D";
   }
@@ -178,19 +178,20 @@ class FigGapStage final : public FigureStage {
     t.add("inner_push", "k_n d", "contact push apart on the inner faces, mean of the two");
     t.add("outer_push", "k_n d", "contact push together on the outer faces, mean of the two");
     t.add("lift_final", "k_n d", "outer_push - inner_push: the lift of the final state");
+    t.add("bridged", "1", "1 if a contact path through the gap joins the intruders, final state");
     for (const Run& r : runs) {
       const auto& s = r.structure;
       t.row({double(r.motion), r.gap, r.F, r.seed, double(r.state), r.V, r.V_error, r.lift,
              r.lift_error, s.gap, s.packing_fraction, double(s.disks),
              0.5 * (s.inner_push[0] + s.inner_push[1]), 0.5 * (s.outer_push[0] + s.outer_push[1]),
-             r.lift_final});
+             r.lift_final, s.bridged ? 1.0 : 0.0});
     }
 
     // Per (motion, F, gap) over packings.
     struct Point {
       int motion;
       double F, gap;
-      Stat lift_over_F, V, phi_gap, inner, outer, final_lift;
+      Stat lift_over_F, V, phi_gap, inner, outer, final_lift, bridged;
       bool any_stuck = false;
       int sign = 0;
     };
@@ -198,8 +199,8 @@ class FigGapStage final : public FigureStage {
     for (const Run& r : runs) groups[{r.motion, r.F, r.gap}].push_back(&r);
     std::vector<Point> points;
     for (const auto& [k, rs] : groups) {
-      Point p{std::get<0>(k), std::get<1>(k), std::get<2>(k), {}, {}, {}, {}, {}, {}};
-      std::vector<double> l, v, phi, in, outp, fl;
+      Point p{std::get<0>(k), std::get<1>(k), std::get<2>(k), {}, {}, {}, {}, {}, {}, {}};
+      std::vector<double> l, v, phi, in, outp, fl, br;
       for (const Run* r : rs) {
         l.push_back(r->lift / r->F);
         v.push_back(r->V);
@@ -207,6 +208,7 @@ class FigGapStage final : public FigureStage {
         in.push_back(0.5 * (r->structure.inner_push[0] + r->structure.inner_push[1]) / r->F);
         outp.push_back(0.5 * (r->structure.outer_push[0] + r->structure.outer_push[1]) / r->F);
         fl.push_back(r->lift_final / r->F);
+        br.push_back(r->structure.bridged ? 1.0 : 0.0);
         p.any_stuck = p.any_stuck || r->state == 0;
       }
       const Run& r0 = *rs.front();
@@ -216,6 +218,7 @@ class FigGapStage final : public FigureStage {
       p.inner = stat_of(in, NAN);
       p.outer = stat_of(outp, NAN);
       p.final_lift = stat_of(fl, NAN);
+      p.bridged = stat_of(br, NAN);
       p.sign = sign_of(p.lift_over_F);
       points.push_back(p);
     }
@@ -235,11 +238,13 @@ class FigGapStage final : public FigureStage {
     agg.add("inner_push_over_F", "1", "mean inner push / F");
     agg.add("outer_push_over_F", "1", "mean outer push / F");
     agg.add("lift_final_over_F", "1", "mean (outer - inner) / F, final state");
+    agg.add("bridged_fraction", "1",
+            "fraction of the final states with a contact path across the gap");
     agg.add("any_stuck", "1", "1 if a run of the point ended stuck");
     for (const Point& p : points)
       agg.row({double(p.motion), p.F, p.gap, double(p.lift_over_F.n), p.lift_over_F.mean,
                p.lift_over_F.error, double(p.sign + 1), p.V.mean, p.V.error, p.phi_gap.mean,
-               p.phi_gap.error, p.inner.mean, p.outer.mean, p.final_lift.mean,
+               p.phi_gap.error, p.inner.mean, p.outer.mean, p.final_lift.mean, p.bridged.mean,
                p.any_stuck ? 1.0 : 0.0});
 
     // ---- drawing
@@ -304,7 +309,8 @@ class FigGapStage final : public FigureStage {
     }
 
     // A gap-axis panel of one Stat per point, by force and motion.
-    auto series_panel = [&](int k, const std::string& y_label, auto value, bool zero_line,
+    using Value = Stat (*)(const Point&);
+    auto series_panel = [&](int k, const std::string& y_label, Value value, bool zero_line,
                             const std::string& store_as, bool legend, bool motion_legend) {
       const Rect a = inner_area(k);
       double lo = INFINITY, hi = -INFINITY;

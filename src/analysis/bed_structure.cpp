@@ -71,11 +71,16 @@ GapStructure gap_structure(const BedSnapshot& bed, const ContactList& contacts, 
       }
     }
 
+  std::vector<char> in_gap(bed.x.size(), 0);
+  in_gap[il] = in_gap[iu] = 1;
   for (std::size_t j = 0; j < bed.x.size(); ++j) {
     if (bed.kind[j] == kIntruder) continue;
     const double r = bed.radius[j];
     const auto [s, t] = coords(bed.x[j], bed.y[j]);
-    if (s > 0.0 && s < dist && std::abs(t) < R && outside_intruders(s, t)) ++out.disks;
+    if (s > 0.0 && s < dist && std::abs(t) < R && outside_intruders(s, t)) {
+      ++out.disks;
+      in_gap[j] = 1;
+    }
     // The disk's cells (its bounding box in the rotated frame).
     if (s + r < 0.0 || s - r > dist || t + r < -R || t - r > R) continue;
     const auto a0 = static_cast<long>(std::floor((s - r) / hs));
@@ -98,6 +103,20 @@ GapStructure gap_structure(const BedSnapshot& bed, const ContactList& contacts, 
       contacts.fy.size() != contacts.i.size())
     throw std::invalid_argument("gap_structure: the contact arrays differ in length");
   const std::size_t self[2] = {il, iu};
+  // Bridge: union-find over the contacts between gap disks and intruders.
+  std::vector<std::size_t> parent(bed.x.size());
+  for (std::size_t k = 0; k < parent.size(); ++k) parent[k] = k;
+  auto root = [&](std::size_t k) {
+    while (parent[k] != k) k = parent[k] = parent[parent[k]];
+    return k;
+  };
+  for (std::size_t c = 0; c < contacts.i.size(); ++c) {
+    const auto a = static_cast<std::size_t>(contacts.i[c]),
+               b = static_cast<std::size_t>(contacts.j[c]);
+    if (a >= in_gap.size() || b >= in_gap.size() || !in_gap[a] || !in_gap[b]) continue;
+    parent[root(a)] = root(b);
+  }
+  out.bridged = root(il) == root(iu);
   for (std::size_t c = 0; c < contacts.i.size(); ++c)
     for (int side = 0; side < 2; ++side) {
       const auto i = static_cast<std::int64_t>(self[side]);

@@ -24,6 +24,11 @@
 // is exactly the intruder's contact force as a lift. A contact between the
 // two intruders counts as inner.
 //
+// Bridge. The gap is bridged when a path of contacts joins the two
+// intruders through disks whose centres lie in the gap region (or directly):
+// a force chain across the gap, the clog that earlier studies invoke for
+// the repulsion at narrow gaps. Found by union-find over those contacts.
+//
 // Strip. The bed's momentum along the drag divided by the intruders' speed
 // is the mass that, moving with the intruders, would carry it:
 // M_carried = sum_j m_j vx_j / V over mobile disks. Divided by the bed's
@@ -63,6 +68,7 @@ struct GapStructure {
   double area = 0.0;              // area of the gap region, d^2
   double packing_fraction = 0.0;  // disk area / area inside the region
   int disks = 0;                  // disks whose centre lies in the region
+  bool bridged = false;           // a contact path across the gap joins the intruders
   // Per intruder, [0] the lower and [1] the upper one (k_n d):
   double inner_push[2] = {0.0, 0.0};  // contacts on the face toward the partner
   double outer_push[2] = {0.0, 0.0};  // contacts on the far face

@@ -45,6 +45,7 @@ TEST(BedStructure, GapAreaAndPackingFractionOfOneDisk) {
   EXPECT_NEAR(g.packing_fraction, 0.25 * kPi / area, 0.01 * 0.25 * kPi / area);
   EXPECT_EQ(g.disks, 1);
   EXPECT_EQ(g.inner_contacts[0] + g.inner_contacts[1], 0);
+  EXPECT_FALSE(g.bridged);
 }
 
 // A disk in a 0.8 d gap pushes both intruders apart by 0.2 k_n d; a disk on
@@ -77,6 +78,32 @@ TEST(BedStructure, InnerAndOuterPushesAcrossThePeriodicEdge) {
   EXPECT_NEAR(g.lift(0), -0.2, 1e-15);
   EXPECT_EQ(g.disks, 1);
   EXPECT_GT(g.packing_fraction, 0.0);
+  EXPECT_TRUE(g.bridged);  // the gap disk touches both
+}
+
+// Two disks stacked in a 2 d gap: lower - d1 - d2 is not a bridge until d2
+// touches the upper intruder; a chain through a disk outside the gap (beside
+// the pair) does not count.
+TEST(BedStructure, ABridgeIsAContactPathAcrossTheGap) {
+  Scene s;
+  s.add(0.0, -6.0, 5.0, 2);
+  s.add(0.0, 6.0, 5.0, 2);
+  s.add(0.0, -0.5, 0.5, 0);  // 2: on the lower intruder
+  s.add(0.0, 0.5, 0.5, 0);   // 3: on the upper one
+  s.add(8.0, 0.0, 0.5, 0);   // 4: beside the pair, outside the gap region
+  const std::vector<double> zero(3, 0.0);
+  {
+    const std::vector<std::int64_t> ci = {0, 2, 3}, cj = {2, 3, 4};
+    EXPECT_FALSE(gap_structure(s.view(), {ci, cj, zero, zero}).bridged);
+  }
+  {
+    const std::vector<std::int64_t> ci = {0, 1, 4}, cj = {4, 4, 2};  // around the outside
+    EXPECT_FALSE(gap_structure(s.view(), {ci, cj, zero, zero}).bridged);
+  }
+  {
+    const std::vector<std::int64_t> ci = {0, 2, 1}, cj = {2, 3, 3};
+    EXPECT_TRUE(gap_structure(s.view(), {ci, cj, zero, zero}).bridged);
+  }
 }
 
 // Intruders in contact with each other (an independent pair closing up):
@@ -92,6 +119,7 @@ TEST(BedStructure, ContactBetweenTheIntrudersIsInner) {
   EXPECT_NEAR(g.inner_push[0], 0.1, 1e-15);
   EXPECT_NEAR(g.inner_push[1], 0.1, 1e-15);
   EXPECT_EQ(g.packing_fraction, 0.0);
+  EXPECT_TRUE(g.bridged);  // directly
 }
 
 TEST(BedStructure, NeedsExactlyTwoIntruders) {
