@@ -75,7 +75,7 @@ MeanError mean_error(const std::vector<double>& v) {
 class FigBoxStage final : public FigureStage {
  public:
   std::string name() const override { return "figbox"; }
-  int version() const override { return 2; }
+  int version() const override { return 3; }
   std::string description() const override {
     return "F_Y/(mu_b m g), V and the carried strip against the box width Lx (two box families)";
   }
@@ -113,7 +113,8 @@ class FigBoxStage final : public FigureStage {
       double F = NAN, F_Y = NAN, F_lo = NAN, F_hi = NAN, w_Y = NAN;
       double V = NAN, V_error = NAN, carried = NAN, w = NAN;
       int state = 2;
-      int creeping = 0;  // probes that ended on max_time still creeping, counted as moving
+      int creeping = 0;     // probes that ended on max_time still creeping, counted as moving
+      bool steady = false;  // steady runs: the steady stage's quality is "steady"
       std::string status;
     };
     std::vector<Run> runs;
@@ -153,6 +154,7 @@ class FigBoxStage final : public FigureStage {
         const io::ArtifactData& dr = ctx.input("drag:" + point);
         r.F = st.scalar("F_drag");
         r.state = state_code(st);
+        r.steady = st.has_attribute("quality") && st.attribute("quality") == "steady";
         r.V = r.state == 0 ? 0.0 : st.scalar("V");
         r.V_error = r.state == 0 ? 0.0 : st.scalar("V_error");
         const analysis::BedSnapshot bed{dr.f64("final_state/x"),     dr.f64("final_state/y"),
@@ -200,6 +202,7 @@ class FigBoxStage final : public FigureStage {
     t.add_coded("state", "steady state of the run", {"stuck", "creeping", "moving"});
     t.add("V", "d/sqrt(m/k_n)", "steady speed (0 for a stuck run)");
     t.add("V_error", "d/sqrt(m/k_n)", "standard error of V");
+    t.add("steady", "1", "1 if the run passed the stationarity test (quality steady)");
     t.add("carried_mass", "m", "bed momentum along x over V, final snapshot (moving runs)");
     t.add("strip_width", "d", "carried_mass / (rho Lx)");
     t.add("bed_density", "m/d^2", "rho: mobile mass over the box area left by the intruders");
@@ -221,6 +224,7 @@ class FigBoxStage final : public FigureStage {
              r.is_yield ? NAN : double(r.state),
              r.V,
              r.V_error,
+             r.is_yield ? NAN : (r.steady ? 1.0 : 0.0),
              r.carried,
              r.w,
              r.density});
@@ -229,6 +233,7 @@ class FigBoxStage final : public FigureStage {
     struct Agg {
       double Lx;
       MeanError value;
+      int flagged = 0;  // V: runs that were stuck, creeping or not steady by max_time
     };
     std::map<int, std::vector<Agg>> ratio, strip_yield, strip_carried;
     std::map<std::pair<int, double>, std::vector<Agg>> speed;
@@ -243,6 +248,7 @@ class FigBoxStage final : public FigureStage {
       for (const auto& [lx, rs] : by_lx) {
         std::vector<double> q, wy, wc;
         std::map<double, std::vector<double>> v;
+        std::map<double, int> flagged;
         double half_bracket = NAN;
         for (const Run* r : rs) {
           if (r->is_yield) {
@@ -251,6 +257,7 @@ class FigBoxStage final : public FigureStage {
             half_bracket = 0.5 * (r->F_hi - r->F_lo) / unit;
           } else {
             v[r->F].push_back(r->V);
+            flagged[r->F] += r->state != 2 || !r->steady;
             if (r->F == f_top) wc.push_back(r->w);
           }
         }
@@ -262,7 +269,7 @@ class FigBoxStage final : public FigureStage {
           if (w.n == 1) w.error = half_bracket * unit / (mu_b * g) / (rs.front()->density * lx);
           strip_yield[fam].push_back({lx, w});
         }
-        for (const auto& [f, vs] : v) speed[{fam, f}].push_back({lx, mean_error(vs)});
+        for (const auto& [f, vs] : v) speed[{fam, f}].push_back({lx, mean_error(vs), flagged[f]});
         if (!wc.empty()) strip_carried[fam].push_back({lx, mean_error(wc)});
       }
     }
@@ -276,16 +283,19 @@ class FigBoxStage final : public FigureStage {
     agg.add("mean", "1", "mean over packings (unit of the quantity)");
     agg.add("error", "1", "standard error of the mean (one packing: half the yield bracket)");
     agg.add("packings", "1", "packings averaged");
+    agg.add("flagged", "1", "V rows: runs stuck, creeping or not steady by max_time (grey ring)");
     for (int fam = 0; fam < 2; ++fam) {
       for (const auto& a : ratio[fam])
-        agg.row({double(fam), 0.0, a.Lx, NAN, a.value.mean, a.value.error, double(a.value.n)});
+        agg.row({double(fam), 0.0, a.Lx, NAN, a.value.mean, a.value.error, double(a.value.n), 0.0});
       for (const auto& a : strip_yield[fam])
-        agg.row({double(fam), 1.0, a.Lx, NAN, a.value.mean, a.value.error, double(a.value.n)});
+        agg.row({double(fam), 1.0, a.Lx, NAN, a.value.mean, a.value.error, double(a.value.n), 0.0});
       for (const auto& a : strip_carried[fam])
-        agg.row({double(fam), 2.0, a.Lx, f_top, a.value.mean, a.value.error, double(a.value.n)});
+        agg.row(
+            {double(fam), 2.0, a.Lx, f_top, a.value.mean, a.value.error, double(a.value.n), 0.0});
       for (double f : forces)
         for (const auto& a : speed[{fam, f}])
-          agg.row({double(fam), 3.0, a.Lx, f, a.value.mean, a.value.error, double(a.value.n)});
+          agg.row({double(fam), 3.0, a.Lx, f, a.value.mean, a.value.error, double(a.value.n),
+                   double(a.flagged)});
     }
 
     // ---- drawing
@@ -423,10 +433,12 @@ class FigBoxStage final : public FigureStage {
       p.fit_into(area[1]);
       std::vector<LegendEntry> legend;
       int fi = 0;
+      const Marker ring{MarkerShape::circle, 8.0, colors::gray, false, colors::transparent, 0.5};
+      bool any_ring = false;
       for (double f : forces) {
         const Color c = force_color[fi++ % 4];
         for (int fam = 0; fam < 2; ++fam) {
-          std::vector<double> x, y, l, u, zx, zy;
+          std::vector<double> x, y, l, u, zx, zy, fx, fy;
           for (const auto& a : speed[{fam, f}]) {
             x.push_back(shift(a.Lx, fam));
             y.push_back(a.value.mean);
@@ -436,6 +448,9 @@ class FigBoxStage final : public FigureStage {
             if (a.value.mean == 0.0) {
               zx.push_back(x.back());
               zy.push_back(0.0);
+            } else if (a.flagged > 0) {
+              fx.push_back(x.back());
+              fy.push_back(y.back());
             }
           }
           Marker m = fam_marker[fam];
@@ -448,6 +463,8 @@ class FigBoxStage final : public FigureStage {
           Marker filled = m;
           filled.filled = true;
           p.markers(zx, zy, filled);
+          p.markers(fx, fy, ring);
+          any_ring = any_ring || !fx.empty();
           if (fam == 0 && !x.empty())
             legend.push_back({"F^*_{drag} = " + number_text(f), m, std::nullopt});
         }
@@ -455,6 +472,8 @@ class FigBoxStage final : public FigureStage {
       p.draw_axes();
       legend.push_back(
           {"circles: \\nu fixed, squares: L_y fixed; filled: stuck", std::nullopt, std::nullopt});
+      if (any_ring)
+        legend.push_back({"a run stuck, creeping or not steady by max_time", ring, std::nullopt});
       p.legend(legend, Corner::top_right);
       PlotFrame::of(p, canvas, true, false).store(out.extra, "speed");
     }
