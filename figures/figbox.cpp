@@ -249,6 +249,7 @@ class FigBoxStage final : public FigureStage {
         std::vector<double> q, wy, wc;
         std::map<double, std::vector<double>> v;
         std::map<double, int> flagged;
+        std::map<double, double> run_error;  // one packing: that run's own error
         double half_bracket = NAN;
         for (const Run* r : rs) {
           if (r->is_yield) {
@@ -258,6 +259,7 @@ class FigBoxStage final : public FigureStage {
           } else {
             v[r->F].push_back(r->V);
             flagged[r->F] += r->state != 2 || !r->steady;
+            run_error[r->F] = r->V_error;
             if (r->F == f_top) wc.push_back(r->w);
           }
         }
@@ -269,7 +271,11 @@ class FigBoxStage final : public FigureStage {
           if (w.n == 1) w.error = half_bracket * unit / (mu_b * g) / (rs.front()->density * lx);
           strip_yield[fam].push_back({lx, w});
         }
-        for (const auto& [f, vs] : v) speed[{fam, f}].push_back({lx, mean_error(vs), flagged[f]});
+        for (const auto& [f, vs] : v) {
+          MeanError m = mean_error(vs);
+          if (m.n == 1) m.error = run_error[f];
+          speed[{fam, f}].push_back({lx, m, flagged[f]});
+        }
         if (!wc.empty()) strip_carried[fam].push_back({lx, mean_error(wc)});
       }
     }
@@ -281,7 +287,8 @@ class FigBoxStage final : public FigureStage {
     agg.add("Lx", "d", "box width");
     agg.add("F_drag", "k_n d", "drag force (V rows)");
     agg.add("mean", "1", "mean over packings (unit of the quantity)");
-    agg.add("error", "1", "standard error of the mean (one packing: half the yield bracket)");
+    agg.add("error", "1",
+            "standard error of the mean (one packing: half the yield bracket, or V's own error)");
     agg.add("packings", "1", "packings averaged");
     agg.add("flagged", "1", "V rows: runs stuck, creeping or not steady by max_time (grey ring)");
     for (int fam = 0; fam < 2; ++fam) {
