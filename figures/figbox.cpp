@@ -75,7 +75,7 @@ MeanError mean_error(const std::vector<double>& v) {
 class FigBoxStage final : public FigureStage {
  public:
   std::string name() const override { return "figbox"; }
-  int version() const override { return 3; }
+  int version() const override { return 4; }
   std::string description() const override {
     return "F_Y/(mu_b m g), V and the carried strip against the box width Lx (two box families)";
   }
@@ -419,7 +419,7 @@ class FigBoxStage final : public FigureStage {
       legend.push_back({"one packing (bar: its bracket)", seed, std::nullopt});
       if (!cx.empty())
         legend.push_back(
-            {"open: a probe creeping at max_time counted as moving", creeping_seed, std::nullopt});
+            {"open: a probe creeping at its end, taken as moving", creeping_seed, std::nullopt});
       legend.push_back({"9.2\\times10^{2} (paper, Fig. 4)", std::nullopt, dashed});
       if (std::isfinite(base_mean)) legend.push_back({"\\propto L_x", std::nullopt, dotted});
       p.legend(legend, Corner::top_left);
@@ -480,7 +480,7 @@ class FigBoxStage final : public FigureStage {
       legend.push_back(
           {"circles: \\nu fixed, squares: L_y fixed; filled: stuck", std::nullopt, std::nullopt});
       if (any_ring)
-        legend.push_back({"a run stuck, creeping or not steady by max_time", ring, std::nullopt});
+        legend.push_back({"ringed: a run stuck, creeping or not steady", ring, std::nullopt});
       p.legend(legend, Corner::top_right);
       PlotFrame::of(p, canvas, true, false).store(out.extra, "speed");
     }
