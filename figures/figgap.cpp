@@ -78,7 +78,7 @@ int sign_of(const Stat& s) {
 class FigGapStage final : public FigureStage {
  public:
   std::string name() const override { return "figgap"; }
-  int version() const override { return 2; }
+  int version() const override { return 3; }
   std::string description() const override {
     return "lift sign, L/F, V and the gap's packing and contact pushes against Delta - D";
   }
@@ -284,7 +284,7 @@ class FigGapStage final : public FigureStage {
     for (int motion = 0; motion < 2; ++motion) {
       const Rect a = inner_area(motion);
       Panel p(canvas, a);
-      p.x_axis(g_lo, g_hi, Scale::log).y_axis(f_lo - f_pad, f_hi + 2.6 * f_pad);
+      p.x_axis(g_lo, g_hi, Scale::log).y_axis(f_lo - f_pad, f_hi + 4.2 * f_pad);
       p.x_ticks(gap_ticks).x_label("(\\Delta - D) / d").y_label("F^*_{drag}");
       p.fit_into(a);
       Marker attract{MarkerShape::triangle_up, 5.0, colors::blue, true};
