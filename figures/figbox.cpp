@@ -49,29 +49,6 @@ bool nu_family(const std::string& experiment) {
   return experiment.size() >= 3 && experiment.compare(experiment.size() - 3, 3, "_nu") == 0;
 }
 
-struct MeanError {
-  double mean = std::nan(""), error = std::nan("");
-  int n = 0;
-};
-MeanError mean_error(const std::vector<double>& v) {
-  MeanError out;
-  double s = 0.0;
-  for (double x : v)
-    if (std::isfinite(x)) {
-      s += x;
-      ++out.n;
-    }
-  if (out.n == 0) return out;
-  out.mean = s / out.n;
-  if (out.n > 1) {
-    double q = 0.0;
-    for (double x : v)
-      if (std::isfinite(x)) q += (x - out.mean) * (x - out.mean);
-    out.error = std::sqrt(q / (out.n - 1) / out.n);
-  }
-  return out;
-}
-
 class FigBoxStage final : public FigureStage {
  public:
   std::string name() const override { return "figbox"; }
@@ -232,7 +209,7 @@ class FigBoxStage final : public FigureStage {
     // Aggregates per family and box (and force).
     struct Agg {
       double Lx;
-      MeanError value;
+      PackingMean value;
       int flagged = 0;  // V: runs that were stuck, creeping or not steady by max_time
     };
     std::map<int, std::vector<Agg>> ratio, strip_yield, strip_carried;
@@ -264,19 +241,13 @@ class FigBoxStage final : public FigureStage {
           }
         }
         if (!q.empty()) {
-          MeanError m = mean_error(q);
-          if (m.n == 1) m.error = half_bracket;
-          ratio[fam].push_back({lx, m});
-          MeanError w = mean_error(wy);
-          if (w.n == 1) w.error = half_bracket * unit / (mu_b * g) / (rs.front()->density * lx);
-          strip_yield[fam].push_back({lx, w});
+          ratio[fam].push_back({lx, packing_mean(q, half_bracket)});
+          const double half_width = half_bracket * unit / (mu_b * g) / (rs.front()->density * lx);
+          strip_yield[fam].push_back({lx, packing_mean(wy, half_width)});
         }
-        for (const auto& [f, vs] : v) {
-          MeanError m = mean_error(vs);
-          if (m.n == 1) m.error = run_error[f];
-          speed[{fam, f}].push_back({lx, m, flagged[f]});
-        }
-        if (!wc.empty()) strip_carried[fam].push_back({lx, mean_error(wc)});
+        for (const auto& [f, vs] : v)
+          speed[{fam, f}].push_back({lx, packing_mean(vs, run_error[f]), flagged[f]});
+        if (!wc.empty()) strip_carried[fam].push_back({lx, packing_mean(wc)});
       }
     }
     // The aggregates as extra datasets, for the report and docs.

@@ -42,33 +42,8 @@ using namespace render;
 
 const std::vector<std::string> kExperiments = {"gap_rigid", "gap_independent"};
 
-struct Stat {
-  double mean = NAN, error = NAN;
-  int n = 0;
-};
-Stat stat_of(const std::vector<double>& v, double single_error) {
-  Stat s;
-  double sum = 0.0;
-  for (double x : v)
-    if (std::isfinite(x)) {
-      sum += x;
-      ++s.n;
-    }
-  if (s.n == 0) return s;
-  s.mean = sum / s.n;
-  if (s.n == 1) {
-    s.error = single_error;
-    return s;
-  }
-  double q = 0.0;
-  for (double x : v)
-    if (std::isfinite(x)) q += (x - s.mean) * (x - s.mean);
-  s.error = std::sqrt(q / (s.n - 1) / s.n);
-  return s;
-}
-
 // -1 repulsive, +1 attractive, 0 unresolved (|mean| <= 2 errors).
-int sign_of(const Stat& s) {
+int sign_of(const PackingMean& s) {
   if (!std::isfinite(s.mean) || !std::isfinite(s.error)) return 0;
   if (s.mean - 2.0 * s.error > 0.0) return 1;
   if (s.mean + 2.0 * s.error < 0.0) return -1;
@@ -120,10 +95,9 @@ class FigGapStage final : public FigureStage {
       r.F = st.scalar("F_drag");
       r.seed = pp.get("pack.seed", double(ctx.integer("pack.seed")));
       r.state = state_code(st);
-      const auto& l = st.f64("lift");
-      const auto& e = st.f64("lift_error");
-      r.lift = 0.5 * (l.front() + l.back());
-      r.lift_error = 0.5 * (e.front() + e.back());
+      const PairLift pl = pair_lift(st);
+      r.lift = pl.lift;
+      r.lift_error = pl.error;
       r.V = r.state == 0 ? 0.0 : st.scalar("V");
       r.V_error = r.state == 0 ? 0.0 : st.scalar("V_error");
       const analysis::BedSnapshot bed{net.f64("particles/x"),
@@ -191,7 +165,7 @@ class FigGapStage final : public FigureStage {
     struct Point {
       int motion;
       double F, gap;
-      Stat lift_over_F, V, phi_gap, inner, outer, final_lift, bridged;
+      PackingMean lift_over_F, V, phi_gap, inner, outer, final_lift, bridged;
       bool any_stuck = false;
       int sign = 0;
     };
@@ -212,13 +186,13 @@ class FigGapStage final : public FigureStage {
         p.any_stuck = p.any_stuck || r->state == 0;
       }
       const Run& r0 = *rs.front();
-      p.lift_over_F = stat_of(l, r0.lift_error / r0.F);
-      p.V = stat_of(v, r0.V_error);
-      p.phi_gap = stat_of(phi, NAN);
-      p.inner = stat_of(in, NAN);
-      p.outer = stat_of(outp, NAN);
-      p.final_lift = stat_of(fl, NAN);
-      p.bridged = stat_of(br, NAN);
+      p.lift_over_F = packing_mean(l, r0.lift_error / r0.F);
+      p.V = packing_mean(v, r0.V_error);
+      p.phi_gap = packing_mean(phi);
+      p.inner = packing_mean(in);
+      p.outer = packing_mean(outp);
+      p.final_lift = packing_mean(fl);
+      p.bridged = packing_mean(br);
       p.sign = sign_of(p.lift_over_F);
       points.push_back(p);
     }
@@ -308,14 +282,14 @@ class FigGapStage final : public FigureStage {
           .store(out.extra, motion == 0 ? "sign_rigid" : "sign_independent");
     }
 
-    // A gap-axis panel of one Stat per point, by force and motion.
-    using Value = Stat (*)(const Point&);
+    // A gap-axis panel of one PackingMean per point, by force and motion.
+    using Value = PackingMean (*)(const Point&);
     auto series_panel = [&](int k, const std::string& y_label, Value value, bool zero_line,
                             const std::string& store_as, bool legend, bool motion_legend) {
       const Rect a = inner_area(k);
       double lo = INFINITY, hi = -INFINITY;
       for (const Point& q : points) {
-        const Stat s = value(q);
+        const PackingMean s = value(q);
         if (!std::isfinite(s.mean)) continue;
         const double e = std::isfinite(s.error) ? s.error : 0.0;
         lo = std::min(lo, s.mean - e);
@@ -338,7 +312,7 @@ class FigGapStage final : public FigureStage {
           std::vector<double> x, y, l, u;
           for (const Point& q : points) {
             if (q.motion != motion || q.F != f) continue;
-            const Stat s = value(q);
+            const PackingMean s = value(q);
             if (!std::isfinite(s.mean)) continue;
             const double e = std::isfinite(s.error) ? s.error : 0.0;
             x.push_back(q.gap * (motion == 0 ? 0.97 : 1.03));
@@ -382,7 +356,7 @@ class FigGapStage final : public FigureStage {
       double lo = 0.0, hi = 0.0;
       for (const Point& q : points)
         if (q.motion == 0)
-          for (const Stat* s : {&q.inner, &q.outer, &q.final_lift, &q.lift_over_F})
+          for (const PackingMean* s : {&q.inner, &q.outer, &q.final_lift, &q.lift_over_F})
             if (std::isfinite(s->mean)) {
               lo = std::min(lo, s->mean);
               hi = std::max(hi, s->mean);

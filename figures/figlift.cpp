@@ -64,10 +64,9 @@ class FigLiftStage final : public FigureStage {
       p.delta = pp.get("scene.Delta", def.delta);
       p.phi = pp.get("scene.phi", def.phi);
       p.force = s.scalar("F_drag");
-      const auto& l = s.f64("lift");
-      const auto& e = s.f64("lift_error");
-      p.lift = 0.5 * (l.front() + l.back());
-      p.lift_error = 0.5 * (e.front() + e.back());
+      const PairLift pl = pair_lift(s);
+      p.lift = pl.lift;
+      p.lift_error = pl.error;
       p.stuck = s.has_attribute("state") && s.attribute("state") == "stuck";
       points[{p.n_intruder, p.delta, p.phi, p.force}] = p;
     }

@@ -301,6 +301,33 @@ FigureFiles figure_files(const render::Canvas& canvas) {
   return f;
 }
 
+PackingMean packing_mean(const std::vector<double>& v, double single_error) {
+  PackingMean out;
+  double sum = 0.0;
+  for (double x : v)
+    if (std::isfinite(x)) {
+      sum += x;
+      ++out.n;
+    }
+  if (out.n == 0) return out;
+  out.mean = sum / out.n;
+  if (out.n == 1) {
+    out.error = single_error;
+    return out;
+  }
+  double q = 0.0;
+  for (double x : v)
+    if (std::isfinite(x)) q += (x - out.mean) * (x - out.mean);
+  out.error = std::sqrt(q / (out.n - 1) / out.n);
+  return out;
+}
+
+PairLift pair_lift(const io::ArtifactData& steady) {
+  const auto& l = steady.f64("lift");
+  const auto& e = steady.f64("lift_error");
+  return {0.5 * (l.front() + l.back()), 0.5 * (e.front() + e.back())};
+}
+
 double wrap_periodic(double x, double lx) {
   return x - lx * std::floor(x / lx + 0.5);
 }

@@ -26,6 +26,7 @@
 // run() -- which sees only the declared keys -- can tell what each input is.
 #pragma once
 
+#include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -196,6 +197,24 @@ double wrap_periodic(double x, double lx);
 // without intruders. x may be longer than kind (a snapshot row first).
 double intruder_mean_x(const std::vector<double>& x, const std::vector<std::int64_t>& kind,
                        double lx);
+
+// Mean over packings of the finite values of v, with its standard error
+// (sample sd / sqrt(n)); with one value, `single_error` (that run's own
+// error, or half a yield bracket); NaN mean and error with none.
+struct PackingMean {
+  double mean = std::nan("");
+  double error = std::nan("");
+  int n = 0;
+};
+PackingMean packing_mean(const std::vector<double>& v, double single_error = std::nan(""));
+
+// The lift of the outer two intruders of a `steady` artifact (its `lift` and
+// `lift_error`, positive = attraction): their mean, and the mean of their
+// errors, added linearly because the two lifts share the flow.
+struct PairLift {
+  double lift = 0.0, error = 0.0;  // k_n d
+};
+PairLift pair_lift(const io::ArtifactData& steady);
 
 // Steady state code of a `steady` artifact: 0 stuck, 1 creeping, 2 moving.
 int state_code(const io::ArtifactData& steady);

@@ -102,6 +102,11 @@ GapStructure gap_structure(const BedSnapshot& bed, const ContactList& contacts, 
   if (contacts.j.size() != contacts.i.size() || contacts.fx.size() != contacts.i.size() ||
       contacts.fy.size() != contacts.i.size())
     throw std::invalid_argument("gap_structure: the contact arrays differ in length");
+  for (std::size_t c = 0; c < contacts.i.size(); ++c)
+    for (const std::int64_t id : {contacts.i[c], contacts.j[c]})
+      if (id < 0 || std::size_t(id) >= bed.x.size())
+        throw std::invalid_argument("gap_structure: a contact names particle " +
+                                    std::to_string(id) + " of " + std::to_string(bed.x.size()));
   const std::size_t self[2] = {il, iu};
   // Bridge: union-find over the contacts between gap disks and intruders.
   std::vector<std::size_t> parent(bed.x.size());
@@ -113,7 +118,7 @@ GapStructure gap_structure(const BedSnapshot& bed, const ContactList& contacts, 
   for (std::size_t c = 0; c < contacts.i.size(); ++c) {
     const auto a = static_cast<std::size_t>(contacts.i[c]),
                b = static_cast<std::size_t>(contacts.j[c]);
-    if (a >= in_gap.size() || b >= in_gap.size() || !in_gap[a] || !in_gap[b]) continue;
+    if (!in_gap[a] || !in_gap[b]) continue;
     parent[root(a)] = root(b);
   }
   out.bridged = root(il) == root(iu);
@@ -123,9 +128,6 @@ GapStructure gap_structure(const BedSnapshot& bed, const ContactList& contacts, 
       if (contacts.i[c] != i && contacts.j[c] != i) continue;
       const bool first = contacts.i[c] == i;
       const auto other = static_cast<std::size_t>(first ? contacts.j[c] : contacts.i[c]);
-      if (other >= bed.y.size())
-        throw std::invalid_argument("gap_structure: a contact names particle " +
-                                    std::to_string(other) + " of " + std::to_string(bed.y.size()));
       const double toward = side == 0 ? 1.0 : -1.0;  // +y for the lower, -y for the upper
       const double a = toward * (first ? contacts.fy[c] : -contacts.fy[c]);
       const bool inner =

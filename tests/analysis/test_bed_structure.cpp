@@ -127,6 +127,11 @@ TEST(BedStructure, NeedsExactlyTwoIntruders) {
   s.add(0.0, 0.0, 5.0, 2);
   s.add(20.0, 0.0, 0.5, 0);
   EXPECT_THROW(gap_structure(s.view(), {}), std::invalid_argument);
+  // A contact naming a particle the snapshot does not have.
+  s.add(0.0, 20.0, 5.0, 2);
+  const std::vector<std::int64_t> ci = {0}, cj = {7};
+  const std::vector<double> f = {0.0};
+  EXPECT_THROW(gap_structure(s.view(), {ci, cj, f, f}), std::invalid_argument);
 }
 
 // Mobile disks of mass 1 (r = 0.5) and 1.96 (r = 0.7): momentum 1 * 0.5 +
