@@ -41,11 +41,13 @@
 //     interleaved in one process (also printed after the main table)
 //   bench_lammps --scaling [max_N] [steps] [workdir]
 //     the cost per particle-step of both codes against N: the paper's set-up
-//     at N = 4k, 16k, 64k, 256k (box from the size model, as bench_scaling),
-//     500 warm-up steps, then `steps` (default 1000) steps in each code, one
-//     core, bottom friction off, runs interleaved (ours, LAMMPS, ours,
-//     LAMMPS; best of two each): shows whether a rise with N is the
-//     machine's memory or one code's
+//     at N = 1k, 4k, 16k, 64k, 256k (box from the size model, as
+//     bench_scaling), 500 warm-up steps, then max(`steps` (default 1000),
+//     4e7 / N) steps in each code, bottom friction off, on one core and on two
+//     (2 threads, 2 MPI ranks), runs interleaved (ours, LAMMPS, ours on two,
+//     LAMMPS on two, and again; best of two each): shows whether a rise with
+//     N is the machine's memory or one code's, and each code's speed-up on
+//     two cores at every N
 #include <sched.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -296,14 +298,16 @@ bool lmp_found() {
   return false;
 }
 
-// The cost per particle-step of both codes against N (--scaling).
+// The cost per particle-step of both codes against N, and their speed-ups
+// on two cores (--scaling).
 int scaling(std::int64_t max_n, long steps, const std::string& dir) {
   ::mkdir(dir.c_str(), 0755);
   const int cpu = pin_to_one_cpu(true);
-  if (cpu >= 0) std::printf("both codes on CPU %d\n", cpu);
-  std::printf("%8s %8s %14s %14s %8s %14s %14s\n", "N", "steps", "ours p-s/s", "LAMMPS p-s/s",
-              "ratio", "ours ns/p-step", "LAMMPS ns/p-s");
-  for (std::int64_t n : {4000, 16000, 64000, 256000}) {
+  if (cpu >= 0) std::printf("one-core runs of both codes on CPU %d\n", cpu);
+  std::printf("%8s %8s %14s %14s %8s %14s %14s %12s %12s\n", "N", "steps", "ours p-s/s",
+              "LAMMPS p-s/s", "ratio", "ours ns/p-step", "LAMMPS ns/p-s", "ours 2 thr",
+              "LAMMPS 2 rk");
+  for (std::int64_t n : {1000, 4000, 16000, 64000, 256000}) {
     if (n > max_n) break;
     const Scene scene = granudrag::bench::size_model_scene(n);
     const PackParams pp = granudrag::bench::size_model_packing();
@@ -315,20 +319,29 @@ int scaling(std::int64_t max_n, long steps, const std::string& dir) {
       warm.run(500);
       start = warm.state();
     }
+    const long run_steps = std::max<long>(steps, static_cast<long>(4e7 / double(n)));
     const double dt = default_time_step(scene, p.contact);
     write_data(dir + "/scaling.data", scene, start);
-    write_input(dir + "/in.scaling", "scaling.data", dt, steps, p.drag_force, false, p.mu_bottom,
-                p.gravity, start.size(), p.neighbor_skin);
-    double ours = 0.0, theirs = 0.0;
-    const double work = double(start.size()) * double(steps);
+    write_input(dir + "/in.scaling", "scaling.data", dt, run_steps, p.drag_force, false,
+                p.mu_bottom, p.gravity, start.size(), p.neighbor_skin);
+    double ours = 0.0, theirs = 0.0, ours2 = 0.0, theirs2 = 0.0;
+    const double work = double(start.size()) * double(run_steps);
+    DynamicsParams p2 = p;
+    p2.threads = 2;
     for (int k = 0; k < 2; ++k) {
-      ours = std::max(ours, work / run_granudrag(scene, p, start, steps).seconds);
+      pin_to_one_cpu(true);
+      ours = std::max(ours, work / run_granudrag(scene, p, start, run_steps).seconds);
       theirs = std::max(theirs, work / run_lammps(dir, 1, scene.lx, "in.scaling").seconds);
+      pin_to_one_cpu(false);
+      ours2 = std::max(ours2, work / run_granudrag(scene, p2, start, run_steps).seconds);
+      theirs2 = std::max(theirs2, work / run_lammps(dir, 2, scene.lx, "in.scaling").seconds);
     }
-    std::printf("%8zu %8ld %14.4g %14.4g %8.2f %14.1f %14.1f\n", start.size(), steps, ours, theirs,
-                ours / theirs, 1e9 / ours, 1e9 / theirs);
+    std::printf("%8zu %8ld %14.4g %14.4g %8.2f %14.1f %14.1f %11.2fx %11.2fx\n", start.size(),
+                run_steps, ours, theirs, ours / theirs, 1e9 / ours, 1e9 / theirs, ours2 / ours,
+                theirs2 / theirs);
     std::fflush(stdout);
   }
+  pin_to_one_cpu(false);
   return 0;
 }
 

@@ -5,10 +5,10 @@
 // up at F_drag = 2.5e-2 k_n d with rotating disks and bottom friction, then
 // timed. Reports particle-steps per second (flat in N if the neighbour grid
 // and the force loop are O(N) and the hot arrays stay cache-friendly), the
-// pack time, and the memory per particle: the growth of the peak resident
-// set (getrusage) while the simulation of that N is built and run, divided
-// by N (sizes run in increasing order, so each one raises the peak); and
-// the candidate-list builds and contact-list draws per 1000 steps.
+// pack time, and the memory per particle: the growth of the heap in use
+// (mallinfo2) while the 1-thread simulation of that N is built and warmed
+// up, divided by N; and the candidate-list builds and contact-list
+// draws per 1000 steps.
 //
 // After the table, the machine's own rate at each N: one core streaming
 // through as many bytes as the engine holds for that N (600 per particle),
@@ -22,29 +22,46 @@
 // 4e7 / N), so that the small systems do not run for a few hundredths of a
 // second), three times in a row, and the best of the three is reported.
 //
-//   bench_scaling [max_N] [steps] [threads] [min_N]
+// With threads = 2 each size also runs the same packing on two threads, the
+// timed runs interleaved (1, 2, 1, 2, 1, 2: the VM's changes of speed fall on
+// both alike, and both compute the same bits), and prints the 2-thread rate,
+// the speed-up (best over best) and the two-core capacity at that size: two
+// 1-thread copies run at once, their summed rate over one alone
+// (core_latency.h), the ceiling a 2-thread run could reach on this machine
+// then, with its memory shared by two cores.
+//
+// `order` renumbers the packing's mobile disks before the run (disk_order.h):
+// rows (the packer's order, the default), hilbert or random, to measure what
+// the order of the per-disk arrays costs.
+//
+//   bench_scaling [max_N] [steps] [threads] [min_N] [order]
 //     defaults 256000, at least 1000 timed steps (after 500 warm-up steps), 1 thread,
-//     from N = 1000 (min_N = max_N runs one size, to interleave two builds at it)
-#include <sys/resource.h>
+//     from N = 1000 (min_N = max_N runs one size, to interleave two builds at it), rows
+#include <malloc.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <memory>
+#include <string>
 #include <vector>
 
+#include "core_latency.h"
 #include "dem/dem.h"
+#include "disk_order.h"
 #include "size_scene.h"
 
 using namespace granudrag;
 
 namespace {
 
-double peak_rss_mib() {
-  struct rusage u {};
-  ::getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+// Heap bytes in use (glibc's mallinfo2: the arenas' allocated bytes and the
+// mmap'd blocks), MiB.
+double heap_in_use_mib() {
+  const struct mallinfo2 m = ::mallinfo2();
+  return double(m.uordblks + m.hblkhd) / (1024.0 * 1024.0);
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -92,45 +109,78 @@ int main(int argc, char** argv) {
   const long steps = argc > 2 ? std::atol(argv[2]) : 1000;
   const int threads = argc > 3 ? std::atoi(argv[3]) : 1;
   const std::int64_t min_n = argc > 4 ? std::atoll(argv[4]) : 0;
-  std::printf("%8s %8s %9s %7s %10s %8s %12s %14s %12s %10s %10s\n", "N", "Lx [d]", "Ly [d]", "phi",
-              "pack [s]", "steps", "best run [s]", "p-steps/s", "B/particle", "builds/1k",
-              "draws/1k");
+  const std::string order = argc > 5 ? argv[5] : "rows";
+  if (threads != 1 && threads != 2) {
+    std::fprintf(stderr, "bench_scaling: threads must be 1 or 2\n");
+    return 2;
+  }
+  std::printf("disk order: %s\n", order.c_str());
+  std::printf("%8s %8s %9s %7s %10s %8s %12s %14s", "N", "Lx [d]", "Ly [d]", "phi", "pack [s]",
+              "steps", "best run [s]", "p-steps/s");
+  if (threads == 2) std::printf(" %14s %9s %9s", "2 thr p-s/s", "speed-up", "capacity");
+  std::printf(" %12s %10s %10s\n", "B/particle", "builds/1k", "draws/1k");
   std::vector<std::int64_t> sizes;
   for (std::int64_t n : {1000, 4000, 16000, 64000, 256000}) {
     if (n > max_n) break;
     if (n < min_n) continue;
     const dem::Scene scene = bench::size_model_scene(n);
-    const double rss0 = peak_rss_mib();
 
     const dem::PackParams pp = bench::size_model_packing();
     const auto tp = std::chrono::steady_clock::now();
     const dem::PackResult packed = dem::pack(scene, pp, 2024);
     const double pack_s = seconds_since(tp);
+    const dem::State start = bench::reorder_mobile_disks(packed.state, order);
 
     dem::DynamicsParams p;
     p.drag_force = 2.5e-2;
     p.rotation = true;
-    p.threads = threads;
-    dem::Simulation sim(scene, p, packed.state);
+    p.threads = 1;
+    const double rss0 = heap_in_use_mib();
+    dem::Simulation sim(scene, p, start);
     sim.run(500);
+    const double particles = double(start.size());
+    const double bytes = (heap_in_use_mib() - rss0) * 1024.0 * 1024.0 / particles;
+    std::unique_ptr<dem::Simulation> sim2;
+    if (threads == 2) {
+      dem::DynamicsParams p2 = p;
+      p2.threads = 2;
+      sim2 = std::make_unique<dem::Simulation>(scene, p2, start);
+      sim2->run(500);
+    }
     const long timed = std::max<long>(steps, static_cast<long>(4e7 / double(n)));
-    double run_s = 0.0;
+    double run_s = std::numeric_limits<double>::infinity(), run2_s = run_s;
     const std::int64_t builds0 = sim.neighbor_rebuilds(), draws0 = sim.contact_list_draws();
     for (int repeat = 0; repeat < 3; ++repeat) {
-      const auto t0 = std::chrono::steady_clock::now();
+      auto t0 = std::chrono::steady_clock::now();
       sim.run(timed);
-      const double t = seconds_since(t0);
-      run_s = repeat == 0 ? t : std::min(run_s, t);
+      run_s = std::min(run_s, seconds_since(t0));
+      if (sim2) {
+        t0 = std::chrono::steady_clock::now();
+        sim2->run(timed);
+        run2_s = std::min(run2_s, seconds_since(t0));
+      }
     }
-    const double particles = double(packed.state.size());
-    const double bytes = (peak_rss_mib() - rss0) * 1024.0 * 1024.0 / particles;
     // List upkeep over the three timed runs, per 1000 steps.
     const double per_k = 1000.0 / (3.0 * double(timed));
-    sizes.push_back(static_cast<std::int64_t>(packed.state.size()));
-    std::printf("%8lld %8.0f %9.2f %7.4f %10.2f %8ld %12.3f %14.4g %12.0f %10.1f %10.1f\n",
-                static_cast<long long>(n), scene.lx, scene.ly, packed.phi, pack_s, timed, run_s,
-                particles * double(timed) / run_s, bytes,
-                per_k * double(sim.neighbor_rebuilds() - builds0),
+    sizes.push_back(static_cast<std::int64_t>(start.size()));
+    const double rate = particles * double(timed) / run_s;
+    std::printf("%8lld %8.0f %9.2f %7.4f %10.2f %8ld %12.3f %14.4g", static_cast<long long>(n),
+                scene.lx, scene.ly, packed.phi, pack_s, timed, run_s, rate);
+    if (sim2) {
+      if (sim2->step_count() != sim.step_count() ||
+          dem::hash_state(sim2->state()) != dem::hash_state(sim.state()))
+        std::printf(" (1 and 2 threads differ!)");
+      const double capacity = bench::two_core_capacity([&] {
+        dem::Simulation copy(scene, p, start);
+        const long k = std::max<long>(timed / 2, 200);
+        const auto t0 = std::chrono::steady_clock::now();
+        copy.run(k);
+        return particles * double(k) / seconds_since(t0);
+      });
+      std::printf(" %14.4g %8.2fx %8.2fx", particles * double(timed) / run2_s, run_s / run2_s,
+                  capacity);
+    }
+    std::printf(" %12.0f %10.1f %10.1f\n", bytes, per_k * double(sim.neighbor_rebuilds() - builds0),
                 per_k * double(sim.contact_list_draws() - draws0));
     std::fflush(stdout);
   }

@@ -16,7 +16,13 @@ for b in "$build"/bench/bench_*; do
   [ -x "$b" ] || continue
   found=1
   echo "== $(basename "$b")"
-  "$b"
+  if [ "$(basename "$b")" = bench_scaling ]; then
+    # The scaling table with the 2-thread rate, speed-up and two-core
+    # capacity at every N.
+    "$b" 256000 1000 2
+  else
+    "$b"
+  fi
   if [ "$(basename "$b")" = bench_dem ]; then
     echo "== bench_dem with disk rotation (the paper configuration)"
     "$b" 20000 3 0.3 0.025 2 1
@@ -26,7 +32,7 @@ for b in "$build"/bench/bench_*; do
     "$b" --list-build
   fi
   if [ "$(basename "$b")" = bench_lammps ]; then
-    echo "== bench_lammps --scaling (cost per particle-step of both codes, N = 4k to 256k)"
+    echo "== bench_lammps --scaling (both codes against N = 1k to 256k, one core and two)"
     "$b" --scaling || true
   fi
 done

@@ -4,7 +4,7 @@
 granudrag_test(granudrag_dem_tests
   SOURCES test_contact_law.cpp test_contact_law_hertz.cpp test_collisions.cpp test_bottom_friction.cpp test_boundaries.cpp
           test_watchdog.cpp test_state.cpp test_stability.cpp test_lanes.cpp
-          test_neighbor.cpp test_barrier.cpp test_gather.cpp
+          test_neighbor.cpp test_barrier.cpp test_gather.cpp test_disk_order.cpp
   LIBS granudrag_dem
   LABELS dem)
 granudrag_test(granudrag_dem_scene_tests
