@@ -120,6 +120,7 @@ int main(int argc, char** argv) {
   if (threads == 2) std::printf(" %14s %9s %9s", "2 thr p-s/s", "speed-up", "capacity");
   std::printf(" %12s %10s %10s\n", "B/particle", "builds/1k", "draws/1k");
   std::vector<std::int64_t> sizes;
+  bool bits_differ = false;  // 1 and 2 threads must give the same state: a failure
   for (std::int64_t n : {1000, 4000, 16000, 64000, 256000}) {
     if (n > max_n) break;
     if (n < min_n) continue;
@@ -135,11 +136,11 @@ int main(int argc, char** argv) {
     p.drag_force = 2.5e-2;
     p.rotation = true;
     p.threads = 1;
-    const double rss0 = heap_in_use_mib();
+    const double heap0 = heap_in_use_mib();
     dem::Simulation sim(scene, p, start);
     sim.run(500);
     const double particles = double(start.size());
-    const double bytes = (heap_in_use_mib() - rss0) * 1024.0 * 1024.0 / particles;
+    const double bytes = (heap_in_use_mib() - heap0) * 1024.0 * 1024.0 / particles;
     std::unique_ptr<dem::Simulation> sim2;
     if (threads == 2) {
       dem::DynamicsParams p2 = p;
@@ -168,8 +169,10 @@ int main(int argc, char** argv) {
                 scene.lx, scene.ly, packed.phi, pack_s, timed, run_s, rate);
     if (sim2) {
       if (sim2->step_count() != sim.step_count() ||
-          dem::hash_state(sim2->state()) != dem::hash_state(sim.state()))
+          dem::hash_state(sim2->state()) != dem::hash_state(sim.state())) {
         std::printf(" (1 and 2 threads differ!)");
+        bits_differ = true;
+      }
       const double capacity = bench::two_core_capacity([&] {
         dem::Simulation copy(scene, p, start);
         const long k = std::max<long>(timed / 2, 200);
@@ -191,5 +194,5 @@ int main(int argc, char** argv) {
     std::printf("%8lld particles, %6.1f MB: %6.1f GB/s\n", static_cast<long long>(n), 1e-6 * bytes,
                 stream_rate(bytes));
   }
-  return 0;
+  return bits_differ ? 1 : 0;
 }
