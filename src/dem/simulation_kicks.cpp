@@ -9,7 +9,10 @@ namespace granudrag::dem {
 
 void Simulation::Impl::kick_drift(std::int32_t i0, std::int32_t i1, ThreadSlot& slot,
                                   bool predicted) {
-  const std::int32_t i_end = std::min<std::int32_t>(i1, static_cast<std::int32_t>(n_mobile));
+  // The share's mobile disks are [i0, i_end): none in a share of wall disks
+  // only (the lane splits take i_end >= i0).
+  const std::int32_t i_end =
+      std::max(i0, std::min<std::int32_t>(i1, static_cast<std::int32_t>(n_mobile)));
   std::int64_t maxbits = 0;
   int bad = 0;
   auto run = [&](auto pred) {
@@ -188,7 +191,10 @@ void Simulation::Impl::gather_kick(std::int32_t i0, std::int32_t i1, ThreadSlot&
     }
   }
   // Kick the mobile disks among them.
-  const std::int32_t i_end = std::min<std::int32_t>(i1, static_cast<std::int32_t>(n_mobile));
+  // The share's mobile disks are [i0, i_end): none in a share of wall disks
+  // only (the lane splits take i_end >= i0).
+  const std::int32_t i_end =
+      std::max(i0, std::min<std::int32_t>(i1, static_cast<std::int32_t>(n_mobile)));
   int bad = 0;
   auto run = [&](auto ah) {
     dispatch_kick(p.bottom_friction, has_external, [&](auto law, auto ext) {
