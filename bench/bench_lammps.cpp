@@ -379,7 +379,23 @@ double interleaved_speedups(const Scene& scene, const DynamicsParams& p, const S
   return last;
 }
 
+constexpr const char* kUsage =
+    "usage: bench_lammps [steps] [pairs] [workdir] [lammps_skin]\n"
+    "       bench_lammps --ours-only [steps] [repeats] [off|on|both] [skin] [threads]\n"
+    "       bench_lammps --speedup [steps] [pairs] [off|on|both]\n"
+    "       bench_lammps --scaling [max_N] [steps] [workdir]\n"
+    "(the comment at the top of bench/bench_lammps.cpp says what each prints)\n";
+
 int main(int argc, char** argv) {
+  if (argc > 1 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (argc > 1 && argv[1][0] == '-' && std::string(argv[1]) != "--scaling" &&
+      std::string(argv[1]) != "--speedup" && std::string(argv[1]) != "--ours-only") {
+    std::fprintf(stderr, "bench_lammps: unknown option '%s'\n%s", argv[1], kUsage);
+    return 2;
+  }
   if (argc > 1 && std::string(argv[1]) == "--scaling") {
     if (!lmp_found()) return 1;
     return scaling(argc > 2 ? std::atoll(argv[2]) : 256000, argc > 3 ? std::atol(argv[3]) : 1000,
@@ -405,6 +421,11 @@ int main(int argc, char** argv) {
   }
   const long steps = argc > 1 ? std::atol(argv[1]) : 5000;
   const int pairs = argc > 2 ? std::atoi(argv[2]) : 3;
+  if (steps <= 0 || pairs <= 0) {
+    std::fprintf(stderr, "bench_lammps: steps (%s) and pairs must be positive integers\n%s",
+                 argv[1], kUsage);
+    return 2;
+  }
   const std::string dir = argc > 3 ? argv[3] : "/tmp/granudrag-lammps";
   // LAMMPS's neighbour skin: ours unless given (to check that its rate does
   // not hinge on it).
