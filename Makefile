@@ -1,6 +1,6 @@
 # granudrag front door. Two commands set everything up on a fresh Debian 12:
 #   make paper   install missing packages, configure, build, run the paper pipeline
-#   make extensions   the study beyond the paper (docs/extensions.md), ~2 h on 2 cores
+#   make extensions   the study beyond the paper (docs/extensions.md), ~1 h 40 min on 2 cores
 #   make test    install missing packages, configure, build, run the whole test suite
 # Also: make build, make bench, make fuzz, make format, make clean, and
 #   make figure-references   regenerate figures/reference/ on purpose (docs/figures.md)
