@@ -666,6 +666,11 @@ struct Simulation::Impl {
   void intruder_totals();
   // team: the slots of the threads whose pair forces this gathers
   // (their far_touching).
+  // The mobile disks of the disk share [i0, i1) are [i0, mobile_end(i0, i1)):
+  // none in a share of wall disks only (the lane splits take an end >= i0).
+  std::int32_t mobile_end(std::int32_t i0, std::int32_t i1) const {
+    return std::max(i0, std::min<std::int32_t>(i1, static_cast<std::int32_t>(n_mobile)));
+  }
   template <bool kRot>
   void gather_kick(std::int32_t i0, std::int32_t i1, ThreadSlot& slot, const ThreadSlot* team,
                    int team_size, bool ahead);

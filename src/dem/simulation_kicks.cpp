@@ -9,10 +9,7 @@ namespace granudrag::dem {
 
 void Simulation::Impl::kick_drift(std::int32_t i0, std::int32_t i1, ThreadSlot& slot,
                                   bool predicted) {
-  // The share's mobile disks are [i0, i_end): none in a share of wall disks
-  // only (the lane splits take i_end >= i0).
-  const std::int32_t i_end =
-      std::max(i0, std::min<std::int32_t>(i1, static_cast<std::int32_t>(n_mobile)));
+  const std::int32_t i_end = mobile_end(i0, i1);
   std::int64_t maxbits = 0;
   int bad = 0;
   auto run = [&](auto pred) {
@@ -191,10 +188,7 @@ void Simulation::Impl::gather_kick(std::int32_t i0, std::int32_t i1, ThreadSlot&
     }
   }
   // Kick the mobile disks among them.
-  // The share's mobile disks are [i0, i_end): none in a share of wall disks
-  // only (the lane splits take i_end >= i0).
-  const std::int32_t i_end =
-      std::max(i0, std::min<std::int32_t>(i1, static_cast<std::int32_t>(n_mobile)));
+  const std::int32_t i_end = mobile_end(i0, i1);
   int bad = 0;
   auto run = [&](auto ah) {
     dispatch_kick(p.bottom_friction, has_external, [&](auto law, auto ext) {
